@@ -1,0 +1,71 @@
+//! The numerical core of ridespec: pure, synchronous, no HTTP types.
+//!
+//! * [`profile`] — a uniformly spaced longitudinal profile (one or more wheel-path tracks).
+//! * [`psd`] — its one-sided displacement PSD by Welch's method, and 1/3-octave band averages.
+//! * [`iso8608`] — the ISO 8608 roughness class fitted to those bands.
+//! * [`iri`] — the International Roughness Index (ASTM E1926, the Golden Car).
+//! * [`halfcar`] — the 4-DOF half-car of Barbosa (2011): matrices, presets and the modal table.
+//! * [`response`] — speed-dependent inertance with the wheelbase delay, and the ride response to a road.
+//! * [`report`] — one function that computes the whole analysis of one profile.
+//!
+//! Every rejection is an [`InvalidInput`] that names the field and the value, so a caller (the HTTP
+//! service, the CLI) can report it without knowing where it came from.
+
+pub mod halfcar;
+pub mod iri;
+pub mod iso8608;
+pub mod profile;
+pub mod psd;
+pub mod report;
+pub mod response;
+pub mod synthetic;
+
+pub use halfcar::{Axle, Mode, Vehicle};
+pub use profile::{Profile, Units};
+pub use report::{analyze, AnalysisOptions, Report};
+
+use std::fmt::Display;
+
+/// Longest excerpt of an offending value quoted back in an error.
+pub const MAX_VALUE_EXCERPT: usize = 64;
+
+/// An input the core cannot accept: which field, what value, and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: {message} (got {value})")]
+pub struct InvalidInput {
+    /// The offending field as the HTTP contract names it, e.g. `profile.spacing_m`.
+    pub field: String,
+    /// A bounded excerpt of the offending value.
+    pub value: String,
+    /// What is wrong and what would be accepted.
+    pub message: String,
+}
+
+impl InvalidInput {
+    pub fn new(field: impl Into<String>, value: impl Display, message: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            value: excerpt(&value.to_string()),
+            message: message.into(),
+        }
+    }
+}
+
+/// The first [`MAX_VALUE_EXCERPT`] characters of `s`, with an ellipsis when cut.
+pub fn excerpt(s: &str) -> String {
+    match s.char_indices().nth(MAX_VALUE_EXCERPT) {
+        None => s.to_string(),
+        Some((cut, _)) => format!("{}…", &s[..cut]),
+    }
+}
+
+/// `Ok(x)` when `x` is finite and strictly positive, else an [`InvalidInput`] for `field`.
+pub(crate) fn positive(field: &str, x: f64) -> Result<f64, InvalidInput> {
+    if !x.is_finite() {
+        Err(InvalidInput::new(field, x, "must be a finite number"))
+    } else if x <= 0.0 {
+        Err(InvalidInput::new(field, x, "must be greater than zero"))
+    } else {
+        Ok(x)
+    }
+}
