@@ -3,4 +3,9 @@
 //! [`spectral`] is the numerical core (pure, synchronous); [`formats`] reads uploads into a
 //! profile; [`http`] is the REST service that exposes them.
 
+pub mod cli;
+pub mod config;
+pub mod formats;
+pub mod http;
+pub mod request;
 pub mod spectral;

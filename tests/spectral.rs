@@ -14,7 +14,11 @@ use serde::Deserialize;
 use std::f64::consts::PI;
 
 fn fixture(name: &str) -> String {
-    std::fs::read_to_string(format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    std::fs::read_to_string(format!(
+        "{}/tests/fixtures/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
 }
 
 fn csv_columns(text: &str) -> (Vec<f64>, Vec<f64>) {
@@ -43,7 +47,11 @@ fn wtp46_running_iri_matches_every_published_row() {
     }
     // The whole-profile IRI is the last row, 2.04955 m/km over 30 m.
     let whole = iri::track_iri(&z, 0.25, x[0], 100.0).unwrap();
-    assert!((whole.m_per_km - 2.04955).abs() < 1e-4, "{}", whole.m_per_km);
+    assert!(
+        (whole.m_per_km - 2.04955).abs() < 1e-4,
+        "{}",
+        whole.m_per_km
+    );
 }
 
 #[test]
@@ -57,9 +65,18 @@ fn segment_iris_come_from_one_continuous_run() {
     assert_eq!(t.segments.len(), 30);
     for (j, seg) in t.segments.iter().enumerate() {
         let after = expected[4 * j + 3] * (4 * j + 4) as f64;
-        let before = if j == 0 { 0.0 } else { expected[4 * j - 1] * (4 * j) as f64 };
-        assert!((seg.m_per_km - (after - before) / 4.0).abs() < 1e-3, "segment {j}");
-        assert!((seg.start_m - j as f64).abs() < 1e-12 && (seg.end_m - (j + 1) as f64).abs() < 1e-12);
+        let before = if j == 0 {
+            0.0
+        } else {
+            expected[4 * j - 1] * (4 * j) as f64
+        };
+        assert!(
+            (seg.m_per_km - (after - before) / 4.0).abs() < 1e-3,
+            "segment {j}"
+        );
+        assert!(
+            (seg.start_m - j as f64).abs() < 1e-12 && (seg.end_m - (j + 1) as f64).abs() < 1e-12
+        );
     }
     // A last, shorter segment keeps its own length: 30 m in 7 m segments leaves 2 m.
     let t = iri::track_iri(&z, 0.25, 0.0, 7.0).unwrap();
@@ -77,8 +94,16 @@ fn barbosa_2011_reproduces_the_papers_tables_2_and_3() {
     let damping = [0.144, 0.261, 0.216, 0.207];
     assert_eq!(modes.len(), 4);
     for (i, m) in modes.iter().enumerate() {
-        assert!((m.natural_frequency_hz - natural[i]).abs() < 0.01, "mode {i}: {}", m.natural_frequency_hz);
-        assert!((m.damping_ratio - damping[i]).abs() < 0.002, "mode {i}: {}", m.damping_ratio);
+        assert!(
+            (m.natural_frequency_hz - natural[i]).abs() < 0.01,
+            "mode {i}: {}",
+            m.natural_frequency_hz
+        );
+        assert!(
+            (m.damping_ratio - damping[i]).abs() < 0.002,
+            "mode {i}: {}",
+            m.damping_ratio
+        );
         assert!(m.residual < 1e-10, "mode {i}: residual {}", m.residual);
         // The damped frequency is the eigenvalue's imaginary part: fn sqrt(1 - zeta^2).
         let fd = m.natural_frequency_hz * (1.0 - m.damping_ratio.powi(2)).sqrt();
@@ -86,7 +111,10 @@ fn barbosa_2011_reproduces_the_papers_tables_2_and_3() {
         // Normalised: the largest component has magnitude 1 and phase 0.
         let s = m.shape;
         let mags = [s.z_body, s.pitch, s.z_front_wheel, s.z_rear_wheel];
-        let big = mags.iter().max_by(|a, b| a.magnitude.total_cmp(&b.magnitude)).unwrap();
+        let big = mags
+            .iter()
+            .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
+            .unwrap();
         assert!((big.magnitude - 1.0).abs() < 1e-12 && big.phase_deg.abs() < 1e-9);
     }
     assert_eq!(modes[0].label, "body bounce");
@@ -115,14 +143,29 @@ fn eigenvalues_agree_with_nalgebra_and_numpy() {
         let a = v.state_matrix();
         let pairs = halfcar::eigenpairs(&v).unwrap();
         let na = nalgebra::SMatrix::<f64, 8, 8>::from_fn(|i, j| a[i][j]);
-        let mut theirs: Vec<Complex64> = na.complex_eigenvalues().iter().copied().filter(|e| e.im > 0.0).collect();
+        let mut theirs: Vec<Complex64> = na
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .filter(|e| e.im > 0.0)
+            .collect();
         theirs.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
         assert_eq!(pairs.len(), theirs.len());
         assert_eq!(pairs.len(), case.eigenvalues.len());
         for ((p, n), [re, im]) in pairs.iter().zip(&theirs).zip(&case.eigenvalues) {
             let numpy = Complex64::new(*re, *im);
-            assert!((p.value - n).norm() < 1e-9 * n.norm(), "{} vs nalgebra {}", p.value, n);
-            assert!((p.value - numpy).norm() < 1e-9 * numpy.norm(), "{} vs numpy {}", p.value, numpy);
+            assert!(
+                (p.value - n).norm() < 1e-9 * n.norm(),
+                "{} vs nalgebra {}",
+                p.value,
+                n
+            );
+            assert!(
+                (p.value - numpy).norm() < 1e-9 * numpy.norm(),
+                "{} vs numpy {}",
+                p.value,
+                numpy
+            );
             assert!(halfcar::relative_residual(&a, p) < 1e-10);
         }
     }
@@ -152,11 +195,20 @@ fn welch_equals_scipy_to_1e_9() {
         assert_eq!(f.len(), c.spatial_frequency_cpm.len(), "{}", c.name);
         let peak = c.gd_m3.iter().copied().fold(0.0, f64::max);
         for k in 0..f.len() {
-            assert!((f[k] - c.spatial_frequency_cpm[k]).abs() <= 1e-12 * c.spatial_frequency_cpm[k].max(1.0));
+            assert!(
+                (f[k] - c.spatial_frequency_cpm[k]).abs()
+                    <= 1e-12 * c.spatial_frequency_cpm[k].max(1.0)
+            );
             // Relative to the bin; bins at the floor of a steep spectrum (below 1e-12 of its peak)
             // are held relative to the peak, where double precision itself stops.
             let tol = 1e-9 * c.gd_m3[k].abs().max(1e-12 * peak);
-            assert!((g[k] - c.gd_m3[k]).abs() <= tol, "{} bin {k}: {} vs scipy {}", c.name, g[k], c.gd_m3[k]);
+            assert!(
+                (g[k] - c.gd_m3[k]).abs() <= tol,
+                "{} bin {k}: {} vs scipy {}",
+                c.name,
+                g[k],
+                c.gd_m3[k]
+            );
         }
     }
 }
@@ -164,8 +216,15 @@ fn welch_equals_scipy_to_1e_9() {
 #[test]
 fn measured_profile_default_segment_matches_scipy_fixture() {
     // The Sorel profile's default segment is 512 samples (91 m at 0.25 m -> 364 -> 512 <= 2177/4).
-    let text = std::fs::read_to_string(format!("{}/examples/profiles/sorel_profile_1.txt", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let z: Vec<f64> = text.lines().map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap()).collect();
+    let text = std::fs::read_to_string(format!(
+        "{}/examples/profiles/sorel_profile_1.txt",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let z: Vec<f64> = text
+        .lines()
+        .map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap())
+        .collect();
     let p = psd::road_psd(&z, 0.25, &PsdOptions::default()).unwrap();
     assert_eq!(p.segment_samples, 512);
     assert_eq!(p.overlap_samples, 256);
@@ -198,7 +257,12 @@ fn inertance_equals_a_direct_numpy_solve_to_1e_9() {
     for c in &file.cases {
         // The grid the service computes is the one the fixture was evaluated on.
         let grid = if c.name.contains("log") {
-            FrequencyGrid { min_hz: 0.1, max_hz: 40.0, points: 300, scale: Scale::Log }
+            FrequencyGrid {
+                min_hz: 0.1,
+                max_hz: 40.0,
+                points: 300,
+                scale: Scale::Log,
+            }
         } else {
             FrequencyGrid::default()
         };
@@ -210,7 +274,9 @@ fn inertance_equals_a_direct_numpy_solve_to_1e_9() {
             let r = response::speed_response(&c.vehicle, s.speed_kmh, &freqs, &Road::None);
             for (j, &f) in freqs.iter().enumerate() {
                 let (iz, ith) = response::inertance(&c.vehicle, s.speed_kmh / 3.6, f);
-                for (ours, [re, im], what) in [(iz, s.vertical[j], "vertical"), (ith, s.pitch[j], "pitch")] {
+                for (ours, [re, im], what) in
+                    [(iz, s.vertical[j], "vertical"), (ith, s.pitch[j], "pitch")]
+                {
                     let theirs = Complex64::new(re, im);
                     assert!(
                         (ours - theirs).norm() <= 1e-9 * theirs.norm(),
@@ -229,29 +295,46 @@ fn inertance_equals_a_direct_numpy_solve_to_1e_9() {
 // ---------------------------------------------------------------- Wheelbase filter
 
 fn local_maxima(f: &[f64], y: &[f64]) -> Vec<f64> {
-    (1..y.len() - 1).filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1]).map(|i| f[i]).collect()
+    (1..y.len() - 1)
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])
+        .map(|i| f[i])
+        .collect()
 }
 
 #[test]
 fn paper_vehicle_at_25_6_kmh_shows_the_fig_3_humps() {
     let v = Vehicle::default();
-    let grid = FrequencyGrid { min_hz: 2.0, max_hz: 10.0, points: 1601, scale: Scale::Linear };
+    let grid = FrequencyGrid {
+        min_hz: 2.0,
+        max_hz: 10.0,
+        points: 1601,
+        scale: Scale::Linear,
+    };
     let f = grid.frequencies();
     let r = response::speed_response(&v, 25.6, &f, &Road::None);
     let humps = local_maxima(&f, &r.vertical_inertance.magnitude);
     // Bounce input |cos(omega T/2)| peaks at f = m/T, T = 2.4 m / 7.11 m/s = 0.3375 s: 2.96, 5.93, 8.89 Hz.
     for target in [3.0, 6.0, 9.0] {
-        assert!(humps.iter().any(|h| (h - target).abs() < 0.3), "no hump near {target} Hz in {humps:?}");
+        assert!(
+            humps.iter().any(|h| (h - target).abs() < 0.3),
+            "no hump near {target} Hz in {humps:?}"
+        );
     }
 }
 
 fn symmetric_vehicle() -> Vehicle {
-    let mut v = Vehicle::default();
-    v.cg_to_front_axle_m = 1.2;
-    v.cg_to_rear_axle_m = 1.2;
-    v.front.tyre_damping_n_s_m = 120.0;
-    v.rear = v.front;
-    v
+    let base = Vehicle::default();
+    let axle = halfcar::Axle {
+        tyre_damping_n_s_m: 120.0,
+        ..base.front
+    };
+    Vehicle {
+        cg_to_front_axle_m: 1.2,
+        cg_to_rear_axle_m: 1.2,
+        front: axle,
+        rear: axle,
+        ..base
+    }
 }
 
 #[test]
@@ -269,8 +352,14 @@ fn equal_axle_distances_filter_bounce_by_cos_and_pitch_by_sin() {
             let bounce = response::receptance(&v, w, Complex64::ONE, Complex64::ONE)[0] * -(w * w);
             let pitch = response::receptance(&v, w, Complex64::ONE, -Complex64::ONE)[1] * -(w * w);
             let (c, s) = ((w * t / 2.0).cos().abs(), (w * t / 2.0).sin().abs());
-            assert!((iz.norm() - bounce.norm() * c).abs() <= 1e-9 * bounce.norm(), "{f} Hz");
-            assert!((ith.norm() - pitch.norm() * s).abs() <= 1e-9 * pitch.norm(), "{f} Hz");
+            assert!(
+                (iz.norm() - bounce.norm() * c).abs() <= 1e-9 * bounce.norm(),
+                "{f} Hz"
+            );
+            assert!(
+                (ith.norm() - pitch.norm() * s).abs() <= 1e-9 * pitch.norm(),
+                "{f} Hz"
+            );
         }
     }
 }
@@ -288,9 +377,16 @@ fn synthetic_roads_are_classified_as_their_class() {
         let iso = iso8608::classify(&p).unwrap();
         assert_eq!(iso.class, name);
         let ratio = iso.gd_n0_m3 / class.geometric_mean_m3;
-        assert!((ratio - 1.0).abs() < 0.10, "class {name}: G_d(n0) ratio {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < 0.10,
+            "class {name}: G_d(n0) ratio {ratio}"
+        );
         let free = iso.free_fit.unwrap();
-        assert!((free.waviness - 2.0).abs() < 0.1, "class {name}: w {}", free.waviness);
+        assert!(
+            (free.waviness - 2.0).abs() < 0.1,
+            "class {name}: w {}",
+            free.waviness
+        );
     }
 }
 
@@ -329,7 +425,11 @@ fn measured_road_input_is_not_extrapolated() {
     let [lo, hi] = r.covered_band_hz.unwrap();
     let bins = &p.spatial_frequency_cpm;
     let first = bins.iter().find(|&&n| n >= p.resolved_band_cpm[0]).unwrap();
-    let last = bins.iter().rev().find(|&&n| n <= p.resolved_band_cpm[1]).unwrap();
+    let last = bins
+        .iter()
+        .rev()
+        .find(|&&n| n <= p.resolved_band_cpm[1])
+        .unwrap();
     let su = r.road_input_psd_m2_hz.as_ref().unwrap();
     for (j, &fj) in f.iter().enumerate() {
         let inside = fj / speed >= *first && fj / speed <= *last;

@@ -3,10 +3,10 @@
 //! DOFs q = [z_b, theta, z_f, z_r]: body bounce at the CG (up +), pitch (front up +), front and
 //! rear unsprung masses. The front body point moves z_b + a theta, the rear z_b - b theta.
 //! With T = 1/2 (m_b z_b'^2 + J theta'^2 + m_f z_f'^2 + m_r z_r'^2) and
-//! V = 1/2 [k_sf (z_b + a theta - z_f)^2 + k_sr (z_b - b theta - z_r)^2 + k_tf (z_f - u_f)^2
-//! + k_tr (z_r - u_r)^2] (the dissipation function likewise), Lagrange gives
-//! M q'' + C q' + K q = f(u, u'). (The paper's eqs. 5-9 mix b and c and flip a pitch sign; this
-//! module does not use them.)
+//! V = 1/2 [k_sf (z_b + a theta - z_f)^2 + k_sr (z_b - b theta - z_r)^2 + k_tf (z_f - u_f)^2 +
+//! k_tr (z_r - u_r)^2] (the dissipation function likewise), Lagrange gives
+//! `M q'' + C q' + K q = f(u, u')`. The paper's eqs. 5-9 mix b and c and flip a pitch sign; this
+//! module does not use them.
 
 use super::InvalidInput;
 use faer::Mat;
@@ -65,7 +65,8 @@ pub fn presets() -> Vec<Preset> {
     };
     vec![Preset {
         name: DEFAULT_PRESET,
-        description: "Barbosa (2011) Table 1 passenger car; a = 1.0 m, b = 1.4 m (L = 2.4 m), the split \
+        description:
+            "Barbosa (2011) Table 1 passenger car; a = 1.0 m, b = 1.4 m (L = 2.4 m), the split \
                       that reproduces the paper's Tables 2 and 3",
         vehicle: Vehicle {
             body_mass_kg: 750.0,
@@ -80,7 +81,10 @@ pub fn presets() -> Vec<Preset> {
 
 /// A preset's vehicle by name.
 pub fn preset(name: &str) -> Option<Vehicle> {
-    presets().into_iter().find(|p| p.name == name).map(|p| p.vehicle)
+    presets()
+        .into_iter()
+        .find(|p| p.name == name)
+        .map(|p| p.vehicle)
 }
 
 /// The default vehicle (`barbosa-2011`).
@@ -109,24 +113,72 @@ impl Vehicle {
                 Err(InvalidInput::new(
                     field,
                     v,
-                    if zero_ok { "must not be negative" } else { "must be greater than zero" },
+                    if zero_ok {
+                        "must not be negative"
+                    } else {
+                        "must be greater than zero"
+                    },
                 ))
             } else if v > max {
-                Err(InvalidInput::new(field, v, format!("must be at most {max:e}")))
+                Err(InvalidInput::new(
+                    field,
+                    v,
+                    format!("must be at most {max:e}"),
+                ))
             } else {
                 Ok(())
             }
         };
         check("body_mass_kg", self.body_mass_kg, false, MAX_PARAMETER)?;
-        check("pitch_inertia_kg_m2", self.pitch_inertia_kg_m2, false, MAX_PARAMETER)?;
-        check("cg_to_front_axle_m", self.cg_to_front_axle_m, false, MAX_LENGTH_M)?;
-        check("cg_to_rear_axle_m", self.cg_to_rear_axle_m, false, MAX_LENGTH_M)?;
+        check(
+            "pitch_inertia_kg_m2",
+            self.pitch_inertia_kg_m2,
+            false,
+            MAX_PARAMETER,
+        )?;
+        check(
+            "cg_to_front_axle_m",
+            self.cg_to_front_axle_m,
+            false,
+            MAX_LENGTH_M,
+        )?;
+        check(
+            "cg_to_rear_axle_m",
+            self.cg_to_rear_axle_m,
+            false,
+            MAX_LENGTH_M,
+        )?;
         for (side, axle) in [("front", &self.front), ("rear", &self.rear)] {
-            check(&format!("{side}.suspension_stiffness_n_m"), axle.suspension_stiffness_n_m, false, MAX_PARAMETER)?;
-            check(&format!("{side}.suspension_damping_n_s_m"), axle.suspension_damping_n_s_m, true, MAX_PARAMETER)?;
-            check(&format!("{side}.unsprung_mass_kg"), axle.unsprung_mass_kg, false, MAX_PARAMETER)?;
-            check(&format!("{side}.tyre_stiffness_n_m"), axle.tyre_stiffness_n_m, false, MAX_PARAMETER)?;
-            check(&format!("{side}.tyre_damping_n_s_m"), axle.tyre_damping_n_s_m, true, MAX_PARAMETER)?;
+            check(
+                &format!("{side}.suspension_stiffness_n_m"),
+                axle.suspension_stiffness_n_m,
+                false,
+                MAX_PARAMETER,
+            )?;
+            check(
+                &format!("{side}.suspension_damping_n_s_m"),
+                axle.suspension_damping_n_s_m,
+                true,
+                MAX_PARAMETER,
+            )?;
+            check(
+                &format!("{side}.unsprung_mass_kg"),
+                axle.unsprung_mass_kg,
+                false,
+                MAX_PARAMETER,
+            )?;
+            check(
+                &format!("{side}.tyre_stiffness_n_m"),
+                axle.tyre_stiffness_n_m,
+                false,
+                MAX_PARAMETER,
+            )?;
+            check(
+                &format!("{side}.tyre_damping_n_s_m"),
+                axle.tyre_damping_n_s_m,
+                true,
+                MAX_PARAMETER,
+            )?;
         }
         Ok(())
     }
@@ -206,7 +258,10 @@ pub struct Phasor {
 
 impl From<Complex64> for Phasor {
     fn from(c: Complex64) -> Self {
-        Self { magnitude: c.norm(), phase_deg: c.arg().to_degrees() }
+        Self {
+            magnitude: c.norm(),
+            phase_deg: c.arg().to_degrees(),
+        }
     }
 }
 
@@ -253,14 +308,21 @@ pub struct Eigenpair {
 pub fn eigenpairs(vehicle: &Vehicle) -> Result<Vec<Eigenpair>, InvalidInput> {
     let a = vehicle.state_matrix();
     let mat = Mat::<f64>::from_fn(8, 8, |i, j| a[i][j]);
-    let evd = mat
-        .eigen()
-        .map_err(|e| InvalidInput::new("vehicle", format!("{e:?}"), "its eigenvalue problem did not converge"))?;
+    let evd = mat.eigen().map_err(|e| {
+        InvalidInput::new(
+            "vehicle",
+            format!("{e:?}"),
+            "its eigenvalue problem did not converge",
+        )
+    })?;
     let (u, s) = (evd.U(), evd.S());
     let s = s.column_vector();
     let mut pairs: Vec<Eigenpair> = (0..8)
         .filter(|&j| s[j].im > 0.0)
-        .map(|j| Eigenpair { value: s[j], vector: std::array::from_fn(|i| u[(i, j)]) })
+        .map(|j| Eigenpair {
+            value: s[j],
+            vector: std::array::from_fn(|i| u[(i, j)]),
+        })
         .collect();
     pairs.sort_by(|p, q| p.value.norm().total_cmp(&q.value.norm()));
     Ok(pairs)
@@ -270,10 +332,10 @@ pub fn eigenpairs(vehicle: &Vehicle) -> Result<Vec<Eigenpair>, InvalidInput> {
 pub fn relative_residual(a: &[[f64; 8]; 8], p: &Eigenpair) -> f64 {
     let mut r2 = 0.0;
     let mut v2 = 0.0;
-    for i in 0..8 {
-        let av: Complex64 = (0..8).map(|j| p.vector[j] * a[i][j]).sum();
-        r2 += (av - p.value * p.vector[i]).norm_sqr();
-        v2 += p.vector[i].norm_sqr();
+    for (row, vi) in a.iter().zip(&p.vector) {
+        let av: Complex64 = row.iter().zip(&p.vector).map(|(aij, vj)| vj * aij).sum();
+        r2 += (av - p.value * vi).norm_sqr();
+        v2 += vi.norm_sqr();
     }
     (r2 / v2).sqrt() / p.value.norm()
 }
@@ -290,7 +352,11 @@ pub fn modes(vehicle: &Vehicle) -> Result<Vec<Mode>, InvalidInput> {
             let lambda = p.value;
             let wn = lambda.norm();
             let d = &p.vector[..4];
-            let big = d.iter().copied().max_by(|x, y| x.norm().total_cmp(&y.norm())).expect("4 components");
+            let big = d
+                .iter()
+                .copied()
+                .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+                .expect("4 components");
             let q: [Complex64; 4] = std::array::from_fn(|k| d[k] / big);
             Mode {
                 index: i + 1,
@@ -316,15 +382,28 @@ const SHARED_WHEEL_FRACTION: f64 = 0.25;
 /// The dominant motion of a mode, by each DOF's share of the modal kinetic energy m_i |q_i|^2
 /// (which puts bounce in m and pitch in rad on one footing).
 fn label(v: &Vehicle, q: &[Complex64; 4]) -> &'static str {
-    let m = [v.body_mass_kg, v.pitch_inertia_kg_m2, v.front.unsprung_mass_kg, v.rear.unsprung_mass_kg];
+    let m = [
+        v.body_mass_kg,
+        v.pitch_inertia_kg_m2,
+        v.front.unsprung_mass_kg,
+        v.rear.unsprung_mass_kg,
+    ];
     let e: [f64; 4] = std::array::from_fn(|i| m[i] * q[i].norm_sqr());
     let (body, wheels) = (e[0] + e[1], e[2] + e[3]);
     if body >= wheels {
-        return if e[0] >= e[1] { "body bounce" } else { "body pitch" };
+        return if e[0] >= e[1] {
+            "body bounce"
+        } else {
+            "body pitch"
+        };
     }
     let (front, rear) = (e[2], e[3]);
     if front.min(rear) < SHARED_WHEEL_FRACTION * front.max(rear) {
-        return if front > rear { "front wheel hop" } else { "rear wheel hop" };
+        return if front > rear {
+            "front wheel hop"
+        } else {
+            "rear wheel hop"
+        };
     }
     // Both wheels move: in phase when their relative phase is within 90 degrees.
     if (q[2] * q[3].conj()).re >= 0.0 {

@@ -50,7 +50,9 @@ pub fn class_of(gd_n0_m3: f64) -> RoughnessClass {
 
 /// A class by its letter (case-insensitive).
 pub fn class_by_name(name: &str) -> Option<RoughnessClass> {
-    classes().into_iter().find(|c| c.class.eq_ignore_ascii_case(name.trim()))
+    classes()
+        .into_iter()
+        .find(|c| c.class.eq_ignore_ascii_case(name.trim()))
 }
 
 /// A 1/3-octave band the fit used.
@@ -93,7 +95,10 @@ pub fn classify(psd: &RoadPsd) -> Option<Iso8608> {
         .bands
         .iter()
         .filter(|b| b.center_cpm >= lo && b.center_cpm <= hi && b.gd_m3 > 0.0)
-        .map(|b| FitBand { center_cpm: b.center_cpm, gd_m3: b.gd_m3 })
+        .map(|b| FitBand {
+            center_cpm: b.center_cpm,
+            gd_m3: b.gd_m3,
+        })
         .collect();
     if used.is_empty() {
         return None;
@@ -131,8 +136,16 @@ fn free_fit(bands: &[FitBand]) -> Option<FreeFit> {
     let syy: f64 = ys.iter().map(|y| (y - my).powi(2)).sum();
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
-    let r_squared = if syy > 0.0 { sxy * sxy / (sxx * syy) } else { 1.0 };
-    Some(FreeFit { gd_n0_m3: intercept.exp(), waviness: -slope, r_squared })
+    let r_squared = if syy > 0.0 {
+        sxy * sxy / (sxx * syy)
+    } else {
+        1.0
+    };
+    Some(FreeFit {
+        gd_n0_m3: intercept.exp(),
+        waviness: -slope,
+        r_squared,
+    })
 }
 
 #[cfg(test)]
@@ -159,7 +172,10 @@ mod tests {
         let bands: Vec<FitBand> = (-6..10)
             .map(|k| {
                 let n = 0.1 * 2f64.powf(k as f64 / 3.0);
-                FitBand { center_cpm: n, gd_m3: 5e-5 * (n / 0.1).powf(-2.3) }
+                FitBand {
+                    center_cpm: n,
+                    gd_m3: 5e-5 * (n / 0.1).powf(-2.3),
+                }
             })
             .collect();
         let f = free_fit(&bands).unwrap();

@@ -56,14 +56,23 @@ impl Profile {
     ) -> Result<Self, InvalidInput> {
         positive("profile.spacing_m", spacing_m)?;
         if !start_m.is_finite() {
-            return Err(InvalidInput::new("profile.start_m", start_m, "must be a finite number"));
+            return Err(InvalidInput::new(
+                "profile.start_m",
+                start_m,
+                "must be a finite number",
+            ));
         }
         check_tracks(&tracks)?;
         let factor = units.to_metres();
         if factor != 1.0 {
             tracks.iter_mut().flatten().for_each(|z| *z *= factor);
         }
-        Ok(Self { tracks, spacing_m, start_m, resampled: false })
+        Ok(Self {
+            tracks,
+            spacing_m,
+            start_m,
+            resampled: false,
+        })
     }
 
     /// A profile from elevations at given stations (m).
@@ -82,7 +91,10 @@ impl Profile {
             return Err(InvalidInput::new(
                 "profile.stations_m",
                 format!("{} stations", stations.len()),
-                format!("must have one station per elevation ({} elevations)", tracks[0].len()),
+                format!(
+                    "must have one station per elevation ({} elevations)",
+                    tracks[0].len()
+                ),
             ));
         }
         for (i, &s) in stations.iter().enumerate() {
@@ -97,7 +109,10 @@ impl Profile {
                 return Err(InvalidInput::new(
                     format!("profile.stations_m[{i}]"),
                     s,
-                    format!("stations must increase strictly (previous {})", stations[i - 1]),
+                    format!(
+                        "stations must increase strictly (previous {})",
+                        stations[i - 1]
+                    ),
                 ));
             }
         }
@@ -111,7 +126,8 @@ impl Profile {
         let uniform = stations
             .windows(2)
             .all(|w| ((w[1] - w[0]) - mean).abs() <= UNIFORM_TOLERANCE * mean);
-        let requested_differs = spacing_m.is_some_and(|dx| (dx - mean).abs() > UNIFORM_TOLERANCE * mean);
+        let requested_differs =
+            spacing_m.is_some_and(|dx| (dx - mean).abs() > UNIFORM_TOLERANCE * mean);
         if uniform && !requested_differs {
             return Self::uniform(tracks, mean, start, units);
         }
@@ -176,7 +192,11 @@ impl Profile {
 
 fn check_tracks(tracks: &[Vec<f64>]) -> Result<(), InvalidInput> {
     let Some(first) = tracks.first() else {
-        return Err(InvalidInput::new("profile.elevations", "no tracks", "needs at least one track"));
+        return Err(InvalidInput::new(
+            "profile.elevations",
+            "no tracks",
+            "needs at least one track",
+        ));
     };
     if first.len() < 2 {
         return Err(InvalidInput::new(
@@ -195,11 +215,18 @@ fn check_tracks(tracks: &[Vec<f64>]) -> Result<(), InvalidInput> {
             return Err(InvalidInput::new(
                 name,
                 format!("{} samples", z.len()),
-                format!("every track needs the same number of samples ({})", first.len()),
+                format!(
+                    "every track needs the same number of samples ({})",
+                    first.len()
+                ),
             ));
         }
         if let Some(i) = z.iter().position(|v| !v.is_finite()) {
-            return Err(InvalidInput::new(format!("{name}[{i}]"), z[i], "must be a finite number"));
+            return Err(InvalidInput::new(
+                format!("{name}[{i}]"),
+                z[i],
+                "must be a finite number",
+            ));
         }
     }
     Ok(())
@@ -264,7 +291,8 @@ mod tests {
         assert_eq!(e.field, "profile.elevations[1]");
         let e = Profile::uniform(vec![vec![0.0, 1.0]], -0.25, 0.0, Units::M).unwrap_err();
         assert_eq!(e.field, "profile.spacing_m");
-        let e = Profile::from_stations(&[0.0, 1.0, 1.0], vec![vec![0.0; 3]], None, Units::M).unwrap_err();
+        let e = Profile::from_stations(&[0.0, 1.0, 1.0], vec![vec![0.0; 3]], None, Units::M)
+            .unwrap_err();
         assert_eq!(e.field, "profile.stations_m[2]");
     }
 }

@@ -87,14 +87,20 @@ pub struct Report {
 /// assert_eq!(report.modes.len(), 4);
 /// assert!(report.iri.m_per_km > 0.0);
 /// ```
-pub fn analyze(profile: &Profile, vehicle: &Vehicle, options: &AnalysisOptions) -> Result<Report, InvalidInput> {
+pub fn analyze(
+    profile: &Profile,
+    vehicle: &Vehicle,
+    options: &AnalysisOptions,
+) -> Result<Report, InvalidInput> {
     let dx = profile.spacing_m();
     let samples = profile.samples();
     vehicle.validate("vehicle")?;
     response::check_speeds(&options.speeds_kmh)?;
     options.frequency.validate()?;
     psd::segment_samples(samples, dx, &options.psd)?;
-    let segment_length_m = options.iri_segment_length_m.unwrap_or(iri::DEFAULT_SEGMENT_M);
+    let segment_length_m = options
+        .iri_segment_length_m
+        .unwrap_or(iri::DEFAULT_SEGMENT_M);
     let car = iri::GoldenCar::new(dx);
     iri::check_segment_length(segment_length_m, dx, car.steps(samples))?;
 
@@ -119,7 +125,9 @@ pub fn analyze(profile: &Profile, vehicle: &Vehicle, options: &AnalysisOptions) 
         .collect::<Result<Vec<_>, _>>()?;
     let (iri_report, road_psd) = std::thread::scope(|scope| {
         let psd = scope.spawn(|| psd::road_psd(&mean, dx, &options.psd));
-        let hri = (tracks.len() > 1).then(|| iri::track_iri(&mean, dx, start, segment_length_m)).transpose();
+        let hri = (tracks.len() > 1)
+            .then(|| iri::track_iri(&mean, dx, start, segment_length_m))
+            .transpose();
         let iri = summarise_iri(track_iris, hri, segment_length_m);
         (iri, psd.join().expect("the PSD thread does not panic"))
     });
@@ -136,7 +144,12 @@ pub fn analyze(profile: &Profile, vehicle: &Vehicle, options: &AnalysisOptions) 
         ));
     }
     let modes = halfcar::modes(vehicle)?;
-    let responses = response::responses(vehicle, &options.speeds_kmh, &options.frequency, &Road::Measured(&road_psd))?;
+    let responses = response::responses(
+        vehicle,
+        &options.speeds_kmh,
+        &options.frequency,
+        &Road::Measured(&road_psd),
+    )?;
     for r in &responses {
         match r.covered_band_hz {
             None => warnings.push(format!(
@@ -195,5 +208,12 @@ fn summarise_iri(
             ..tracks[0].segments[s].clone()
         })
         .collect();
-    Ok(IriReport { m_per_km: mri, segment_length_m, segments, tracks, mri_m_per_km: Some(mri), hri })
+    Ok(IriReport {
+        m_per_km: mri,
+        segment_length_m,
+        segments,
+        tracks,
+        mri_m_per_km: Some(mri),
+        hri,
+    })
 }

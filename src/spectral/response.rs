@@ -48,7 +48,12 @@ pub struct FrequencyGrid {
 
 impl Default for FrequencyGrid {
     fn default() -> Self {
-        Self { min_hz: 0.1, max_hz: 40.0, points: 400, scale: Scale::Linear }
+        Self {
+            min_hz: 0.1,
+            max_hz: 40.0,
+            points: 400,
+            scale: Scale::Linear,
+        }
     }
 }
 
@@ -64,10 +69,18 @@ impl FrequencyGrid {
             ));
         }
         if self.max_hz > MAX_FREQUENCY_HZ {
-            return Err(InvalidInput::new("frequency.max_hz", self.max_hz, format!("must be at most {MAX_FREQUENCY_HZ}")));
+            return Err(InvalidInput::new(
+                "frequency.max_hz",
+                self.max_hz,
+                format!("must be at most {MAX_FREQUENCY_HZ}"),
+            ));
         }
         if !(2..=MAX_POINTS).contains(&self.points) {
-            return Err(InvalidInput::new("frequency.points", self.points, format!("must be from 2 to {MAX_POINTS}")));
+            return Err(InvalidInput::new(
+                "frequency.points",
+                self.points,
+                format!("must be from 2 to {MAX_POINTS}"),
+            ));
         }
         Ok(())
     }
@@ -97,9 +110,17 @@ pub enum Road<'a> {
 impl Road<'_> {
     /// The model road of an ISO 8608 class (its geometric-mean G_d(n0), w = 2).
     pub fn iso_class(name: &str) -> Result<Road<'static>, InvalidInput> {
-        let c = iso8608::class_by_name(name)
-            .ok_or_else(|| InvalidInput::new("road.iso_class", name, "must be one of A, B, C, D, E, F, G, H"))?;
-        Ok(Road::Model { gd_n0_m3: c.geometric_mean_m3, waviness: iso8608::ISO_WAVINESS })
+        let c = iso8608::class_by_name(name).ok_or_else(|| {
+            InvalidInput::new(
+                "road.iso_class",
+                name,
+                "must be one of A, B, C, D, E, F, G, H",
+            )
+        })?;
+        Ok(Road::Model {
+            gd_n0_m3: c.geometric_mean_m3,
+            waviness: iso8608::ISO_WAVINESS,
+        })
     }
 
     /// A model road, checked: G_d(n0) > 0 and 0 < w <= 10.
@@ -107,7 +128,11 @@ impl Road<'_> {
         positive("road.gd_n0_m3", gd_n0_m3)?;
         positive("road.waviness", waviness)?;
         if waviness > 10.0 {
-            return Err(InvalidInput::new("road.waviness", waviness, "must be at most 10"));
+            return Err(InvalidInput::new(
+                "road.waviness",
+                waviness,
+                "must be at most 10",
+            ));
         }
         Ok(Road::Model { gd_n0_m3, waviness })
     }
@@ -149,16 +174,24 @@ pub struct SpeedResponse {
 /// Receptance [z_b, theta, z_f, z_r] at `omega` (rad/s) for wheel inputs `u_f`, `u_r`.
 pub fn receptance(v: &Vehicle, omega: f64, u_f: Complex64, u_r: Complex64) -> [Complex64; 4] {
     let (m, c, k) = (v.mass(), v.damping(), v.stiffness());
-    let a = Matrix4::<Complex64>::from_fn(|i, j| Complex64::new(k[i][j] - omega * omega * m[i][j], omega * c[i][j]));
+    let a = Matrix4::<Complex64>::from_fn(|i, j| {
+        Complex64::new(k[i][j] - omega * omega * m[i][j], omega * c[i][j])
+    });
     let rhs = Vector4::new(
         Complex64::ZERO,
         Complex64::ZERO,
-        Complex64::new(v.front.tyre_stiffness_n_m, omega * v.front.tyre_damping_n_s_m) * u_f,
+        Complex64::new(
+            v.front.tyre_stiffness_n_m,
+            omega * v.front.tyre_damping_n_s_m,
+        ) * u_f,
         Complex64::new(v.rear.tyre_stiffness_n_m, omega * v.rear.tyre_damping_n_s_m) * u_r,
     );
     // The dynamic stiffness of a validated vehicle is regular at every real omega (damping > 0
     // or not, the undamped resonances are measure-zero); a singular solve gives NaN, never a panic.
-    let h = a.lu().solve(&rhs).unwrap_or_else(|| Vector4::repeat(Complex64::new(f64::NAN, f64::NAN)));
+    let h = a
+        .lu()
+        .solve(&rhs)
+        .unwrap_or_else(|| Vector4::repeat(Complex64::new(f64::NAN, f64::NAN)));
     [h[0], h[1], h[2], h[3]]
 }
 
@@ -166,7 +199,12 @@ pub fn receptance(v: &Vehicle, omega: f64, u_f: Complex64, u_r: Complex64) -> [C
 pub fn inertance(v: &Vehicle, speed_mps: f64, f_hz: f64) -> (Complex64, Complex64) {
     let omega = 2.0 * PI * f_hz;
     let delay = v.wheelbase_m() / speed_mps;
-    let h = receptance(v, omega, Complex64::ONE, Complex64::from_polar(1.0, -omega * delay));
+    let h = receptance(
+        v,
+        omega,
+        Complex64::ONE,
+        Complex64::from_polar(1.0, -omega * delay),
+    );
     (h[0] * -(omega * omega), h[1] * -(omega * omega))
 }
 
@@ -183,7 +221,11 @@ pub fn check_speeds(speeds_kmh: &[f64]) -> Result<(), InvalidInput> {
         let field = format!("speeds_kmh[{i}]");
         positive(&field, s)?;
         if s > MAX_SPEED_KMH {
-            return Err(InvalidInput::new(field, s, format!("must be at most {MAX_SPEED_KMH} km/h")));
+            return Err(InvalidInput::new(
+                field,
+                s,
+                format!("must be at most {MAX_SPEED_KMH} km/h"),
+            ));
         }
     }
     Ok(())
@@ -194,7 +236,9 @@ fn road_input(road: &Road, speed_mps: f64, f_hz: f64) -> Option<f64> {
     let n = f_hz / speed_mps;
     match *road {
         Road::None => None,
-        Road::Model { gd_n0_m3, waviness } => Some(gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps),
+        Road::Model { gd_n0_m3, waviness } => {
+            Some(gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps)
+        }
         Road::Measured(psd) => interpolate_psd(psd, n).map(|g| g / speed_mps),
     }
 }
@@ -230,7 +274,8 @@ pub fn interpolate_psd(psd: &RoadPsd, n: f64) -> Option<f64> {
 /// The response at one speed on the given frequencies.
 pub fn speed_response(v: &Vehicle, speed_kmh: f64, freqs: &[f64], road: &Road) -> SpeedResponse {
     let speed_mps = speed_kmh / 3.6;
-    let (iz, ith): (Vec<Complex64>, Vec<Complex64>) = freqs.iter().map(|&f| inertance(v, speed_mps, f)).unzip();
+    let (iz, ith): (Vec<Complex64>, Vec<Complex64>) =
+        freqs.iter().map(|&f| inertance(v, speed_mps, f)).unzip();
     let spectrum = |xs: &[Complex64]| Spectrum {
         magnitude: xs.iter().map(|x| x.norm()).collect(),
         phase_deg: xs.iter().map(|x| x.arg().to_degrees()).collect(),
@@ -252,9 +297,15 @@ pub fn speed_response(v: &Vehicle, speed_kmh: f64, freqs: &[f64], road: &Road) -
     if matches!(road, Road::None) {
         return out;
     }
-    let su: Vec<Option<f64>> = freqs.iter().map(|&f| road_input(road, speed_mps, f)).collect();
+    let su: Vec<Option<f64>> = freqs
+        .iter()
+        .map(|&f| road_input(road, speed_mps, f))
+        .collect();
     let weighted = |i: &[Complex64]| -> Vec<Option<f64>> {
-        su.iter().zip(i).map(|(s, x)| s.map(|s| x.norm_sqr() * s)).collect()
+        su.iter()
+            .zip(i)
+            .map(|(s, x)| s.map(|s| x.norm_sqr() * s))
+            .collect()
     };
     let (gz, gth) = (weighted(&iz), weighted(&ith));
     let covered: Vec<usize> = (0..freqs.len()).filter(|&j| su[j].is_some()).collect();
@@ -291,5 +342,8 @@ pub fn responses(
     check_speeds(speeds_kmh)?;
     grid.validate()?;
     let freqs = grid.frequencies();
-    Ok(speeds_kmh.iter().map(|&s| speed_response(v, s, &freqs, road)).collect())
+    Ok(speeds_kmh
+        .iter()
+        .map(|&s| speed_response(v, s, &freqs, road))
+        .collect())
 }

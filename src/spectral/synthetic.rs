@@ -31,7 +31,13 @@ impl SplitMix64 {
 
 /// `samples` elevations (m) at `spacing_m` whose spectrum is G_d(n) = gd_n0 (n/0.1)^(-waviness)
 /// at every harmonic n_k = k/(N dx), 0 < k < N/2.
-pub fn iso_profile(samples: usize, spacing_m: f64, gd_n0_m3: f64, waviness: f64, seed: u64) -> Vec<f64> {
+pub fn iso_profile(
+    samples: usize,
+    spacing_m: f64,
+    gd_n0_m3: f64,
+    waviness: f64,
+    seed: u64,
+) -> Vec<f64> {
     assert!(samples >= 4, "a synthetic profile needs at least 4 samples");
     let mut rng = SplitMix64::new(seed);
     let dn = 1.0 / (samples as f64 * spacing_m);
@@ -49,7 +55,8 @@ pub fn iso_profile(samples: usize, spacing_m: f64, gd_n0_m3: f64, waviness: f64,
         *c = Complex::from_polar(0.5 * amplitude, phase);
     }
     let mut z = ifft.make_output_vec();
-    ifft.process(&mut spectrum, &mut z).expect("buffers sized by the plan");
+    ifft.process(&mut spectrum, &mut z)
+        .expect("buffers sized by the plan");
     z
 }
 
@@ -67,12 +74,19 @@ mod tests {
         let terms: Vec<(f64, f64, f64)> = (1..n / 2)
             .map(|k| {
                 let f = k as f64 * dn;
-                ((2.0 * 1e-4 * (f / 0.1).powi(-2) * dn).sqrt(), f, 2.0 * std::f64::consts::PI * rng.next_f64())
+                (
+                    (2.0 * 1e-4 * (f / 0.1).powi(-2) * dn).sqrt(),
+                    f,
+                    2.0 * std::f64::consts::PI * rng.next_f64(),
+                )
             })
             .collect();
         for (j, zj) in z.iter().enumerate() {
             let x = j as f64 * dx;
-            let direct: f64 = terms.iter().map(|(a, f, p)| a * (2.0 * std::f64::consts::PI * f * x + p).cos()).sum();
+            let direct: f64 = terms
+                .iter()
+                .map(|(a, f, p)| a * (2.0 * std::f64::consts::PI * f * x + p).cos())
+                .sum();
             assert!((zj - direct).abs() < 1e-12, "{j}: {zj} vs {direct}");
         }
     }

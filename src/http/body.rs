@@ -1,0 +1,132 @@
+//! Request bodies: media types, bounded reads, streamed text, and a JSON extractor whose every
+//! rejection is a problem document.
+
+use super::error::{json_error, AppError};
+use super::AppState;
+use crate::formats::TextReader;
+use axum::body::{Body, Bytes};
+use axum::extract::{FromRequest, Request};
+use axum::http::{header, HeaderMap};
+use http_body_util::{BodyExt, LengthLimitError, Limited};
+use serde::de::DeserializeOwned;
+
+/// What a request body claims to be.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MediaType {
+    Json,
+    Text,
+    Multipart,
+    Missing,
+    Other(String),
+}
+
+pub fn media_type(headers: &HeaderMap) -> MediaType {
+    let Some(value) = headers.get(header::CONTENT_TYPE) else {
+        return MediaType::Missing;
+    };
+    let raw = String::from_utf8_lossy(value.as_bytes()).to_string();
+    let essence = raw
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    match essence.as_str() {
+        "application/json" => MediaType::Json,
+        e if e.starts_with("application/") && e.ends_with("+json") => MediaType::Json,
+        "text/csv" | "text/plain" | "text/tab-separated-values" => MediaType::Text,
+        "multipart/form-data" => MediaType::Multipart,
+        _ => MediaType::Other(raw),
+    }
+}
+
+/// Refuse at once a body whose declared length is over the limit.
+pub fn check_declared_length(headers: &HeaderMap, limit: usize) -> Result<(), AppError> {
+    let declared = headers
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<u64>().ok());
+    match declared {
+        Some(n) if n > limit as u64 => Err(AppError::BodyTooLarge { limit }),
+        _ => Ok(()),
+    }
+}
+
+fn body_error(e: Box<dyn std::error::Error + Send + Sync>, limit: usize) -> AppError {
+    if e.downcast_ref::<LengthLimitError>().is_some() {
+        AppError::BodyTooLarge { limit }
+    } else {
+        AppError::BadRequest(format!("the request body could not be read: {e}"))
+    }
+}
+
+/// The whole body, refused past `limit` bytes without reading further.
+pub async fn read_limited(
+    headers: &HeaderMap,
+    body: Body,
+    limit: usize,
+) -> Result<Bytes, AppError> {
+    check_declared_length(headers, limit)?;
+    Limited::new(body, limit)
+        .collect()
+        .await
+        .map(|c| c.to_bytes())
+        .map_err(|e| body_error(e, limit))
+}
+
+/// Feed the body to `reader` frame by frame as it arrives, refused past `limit` bytes.
+pub async fn stream_text(
+    headers: &HeaderMap,
+    body: Body,
+    limit: usize,
+    reader: &mut TextReader,
+) -> Result<(), AppError> {
+    check_declared_length(headers, limit)?;
+    let mut body = Limited::new(body, limit);
+    while let Some(frame) = body.frame().await {
+        let frame = frame.map_err(|e| body_error(e, limit))?;
+        if let Ok(data) = frame.into_data() {
+            reader.feed(&data)?;
+        }
+    }
+    Ok(())
+}
+
+/// Parse JSON, naming the field of any mismatch.
+pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, AppError> {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(json_error)?;
+    de.end()
+        .map_err(|e| AppError::MalformedJson(e.to_string()))?;
+    Ok(value)
+}
+
+/// A JSON body (an empty body reads as `{}`), every rejection a problem document.
+#[derive(Debug)]
+pub struct JsonBody<T>(pub T);
+
+impl<T: DeserializeOwned> FromRequest<AppState> for JsonBody<T> {
+    type Rejection = AppError;
+
+    async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
+        let (parts, body) = req.into_parts();
+        let kind = media_type(&parts.headers);
+        let bytes = read_limited(&parts.headers, body, state.limits.body_limit_bytes).await?;
+        if bytes.iter().all(u8::is_ascii_whitespace)
+            && matches!(kind, MediaType::Missing | MediaType::Json)
+        {
+            return parse_json(b"{}").map(JsonBody);
+        }
+        match kind {
+            MediaType::Json => parse_json(&bytes).map(JsonBody),
+            MediaType::Missing => Err(AppError::UnsupportedMediaType("(none)".into())),
+            MediaType::Text => Err(AppError::UnsupportedMediaType(
+                "text/*: this resource takes application/json".into(),
+            )),
+            MediaType::Multipart => Err(AppError::UnsupportedMediaType(
+                "multipart/form-data: this resource takes application/json".into(),
+            )),
+            MediaType::Other(t) => Err(AppError::UnsupportedMediaType(t)),
+        }
+    }
+}

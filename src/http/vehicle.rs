@@ -1,0 +1,98 @@
+//! `/v1/vehicle/*`: the half-car alone — presets, modal table, inertance and ride response.
+
+use super::body::JsonBody;
+use super::error::{AppError, Problem};
+use super::{json_bytes, AppState};
+use crate::request::{ModesRequest, ResponseRequest, VehicleSpec};
+use crate::spectral::halfcar::{self, Mode, Preset, Vehicle};
+use crate::spectral::response::{self, Road, SpeedResponse};
+use axum::extract::State;
+use axum::response::Response;
+use axum::Json;
+use serde::Serialize;
+use utoipa::ToSchema;
+
+/// The vehicle as resolved and its modes.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ModesResponse {
+    pub vehicle: Vehicle,
+    pub modes: Vec<Mode>,
+}
+
+/// The vehicle as resolved and its response at each speed.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct VehicleResponse {
+    pub vehicle: Vehicle,
+    pub responses: Vec<SpeedResponse>,
+}
+
+/// The vehicle presets; the first is the default.
+#[utoipa::path(get, path = "/v1/vehicle/presets", tag = "vehicle",
+    responses((status = 200, description = "The presets", body = [Preset])))]
+pub async fn presets() -> Json<Vec<Preset>> {
+    Json(halfcar::presets())
+}
+
+/// The half-car's modal table: natural and damped frequencies, damping ratios, mode shapes.
+#[utoipa::path(post, path = "/v1/vehicle/modes", tag = "vehicle",
+    request_body(content = ModesRequest, description = "The vehicle (default `barbosa-2011`); an empty body is the default"),
+    responses(
+        (status = 200, description = "The modal table", body = ModesResponse),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or wrong bearer token", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body over the limit", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Invalid parameters", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "Saturated or timed out; see Retry-After", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn modes(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<ModesRequest>,
+) -> Result<Response, AppError> {
+    let admission = state.compute.admit()?;
+    let vehicle = VehicleSpec::resolve(req.vehicle.as_ref())?;
+    let body = state
+        .compute
+        .run(&admission, move || -> Result<Vec<u8>, AppError> {
+            let modes = halfcar::modes(&vehicle)?;
+            serde_json::to_vec(&ModesResponse { vehicle, modes })
+                .map_err(|e| AppError::Internal(e.to_string()))
+        })
+        .await??;
+    Ok(json_bytes(body))
+}
+
+/// Vertical and pitch inertance at each speed, with the ride response to a model road if given.
+#[utoipa::path(post, path = "/v1/vehicle/response", tag = "vehicle",
+    request_body(content = ResponseRequest, description = "Vehicle, speeds, grid and an optional model road"),
+    responses(
+        (status = 200, description = "The response at each speed", body = VehicleResponse),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or wrong bearer token", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body over the limit", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Invalid parameters", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "Saturated or timed out; see Retry-After", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn response(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<ResponseRequest>,
+) -> Result<Response, AppError> {
+    let admission = state.compute.admit()?;
+    let vehicle = VehicleSpec::resolve(req.vehicle.as_ref())?;
+    let road = match &req.road {
+        None => Road::None,
+        Some(r) => r.resolve()?,
+    };
+    let grid = req.frequency.unwrap_or_default();
+    let speeds = req.speeds_kmh;
+    let body = state
+        .compute
+        .run(&admission, move || -> Result<Vec<u8>, AppError> {
+            let responses = response::responses(&vehicle, &speeds, &grid, &road)?;
+            serde_json::to_vec(&VehicleResponse { vehicle, responses })
+                .map_err(|e| AppError::Internal(e.to_string()))
+        })
+        .await??;
+    Ok(json_bytes(body))
+}

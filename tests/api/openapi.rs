@@ -1,0 +1,35 @@
+use crate::helpers::*;
+
+/// The committed openapi/openapi.json is the document the code generates; regenerate it with
+/// `cargo run -- openapi > openapi/openapi.json` (or run this test with RIDESPEC_WRITE_OPENAPI=1).
+#[tokio::test]
+async fn committed_openapi_matches_the_code() {
+    let generated = ridespec::http::openapi().to_pretty_json().unwrap();
+    let path = format!("{MANIFEST}/openapi/openapi.json");
+    if std::env::var_os("RIDESPEC_WRITE_OPENAPI").is_some() {
+        std::fs::create_dir_all(format!("{MANIFEST}/openapi")).unwrap();
+        std::fs::write(&path, format!("{generated}\n")).unwrap();
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    let parse = |s: &str| serde_json::from_str::<serde_json::Value>(s).ok();
+    assert!(
+        parse(&committed).is_some() && parse(&committed) == parse(&generated),
+        "openapi/openapi.json differs from the code: run `cargo run -- openapi > openapi/openapi.json`"
+    );
+    // The document served is the same one, OpenAPI 3.1.
+    let served = spawn_app().get("/openapi.json").await.json();
+    assert_eq!(Some(served.clone()), parse(&generated));
+    assert!(served["openapi"].as_str().unwrap().starts_with("3.1"));
+    for path in [
+        "/v1/analyses",
+        "/v1/vehicle/modes",
+        "/v1/vehicle/response",
+        "/v1/vehicle/presets",
+        "/v1/iso8608/classes",
+        "/healthz",
+        "/readyz",
+        "/metrics",
+    ] {
+        assert!(!served["paths"][path].is_null(), "{path} not documented");
+    }
+}

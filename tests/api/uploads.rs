@@ -1,0 +1,257 @@
+use crate::helpers::*;
+use ridespec::config::AnalyzeArgs;
+use serde_json::{json, Value};
+
+fn sorel() -> Vec<u8> {
+    read("examples/profiles/sorel_profile_1.txt")
+}
+
+/// (stations, elevations) of the Sorel profile.
+fn sorel_columns() -> (Vec<f64>, Vec<f64>) {
+    String::from_utf8(sorel())
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut it = l.split_whitespace().map(|v| v.parse::<f64>().unwrap());
+            (it.next().unwrap(), it.next().unwrap())
+        })
+        .unzip()
+}
+
+#[tokio::test]
+async fn json_text_and_multipart_give_the_same_report() {
+    let app = spawn_app();
+    let text = app
+        .post("/v1/analyses?speeds_kmh=25.6,120", "text/plain", sorel())
+        .await;
+    assert_eq!(text.status, 200, "{}", String::from_utf8_lossy(&text.body));
+    let text = text.json();
+
+    let (stations, z) = sorel_columns();
+    let body = json!({"profile": {"elevations": z, "spacing_m": 0.25, "start_m": stations[0]}, "speeds_kmh": [25.6, 120]});
+    let from_json = app.post_json("/v1/analyses", &body).await.json();
+    assert_eq!(from_json, text);
+    let with_stations =
+        json!({"profile": {"elevations": z, "stations_m": stations}, "speeds_kmh": [25.6, 120]});
+    assert_eq!(
+        app.post_json("/v1/analyses", &with_stations).await.json(),
+        text
+    );
+
+    let (ct, body) = multipart(&[
+        ("profile", Some("sorel.txt"), &sorel()),
+        ("options", None, br#"{"speeds_kmh":[25.6,120]}"#),
+    ]);
+    let from_multipart = app.post("/v1/analyses", &ct, body).await;
+    assert_eq!(
+        from_multipart.status,
+        200,
+        "{}",
+        String::from_utf8_lossy(&from_multipart.body)
+    );
+    assert_eq!(from_multipart.json(), text);
+
+    // The report has every part of the contract.
+    for key in [
+        "profile",
+        "psd",
+        "iso8608",
+        "iri",
+        "vehicle",
+        "modes",
+        "responses",
+        "warnings",
+    ] {
+        assert!(!text[key].is_null(), "no {key}");
+    }
+    assert_eq!(text["profile"]["samples"], 2177);
+    assert_eq!(text["profile"]["start_m"], 478.0);
+    assert_eq!(text["responses"].as_array().unwrap().len(), 2);
+}
+
+#[tokio::test]
+async fn every_delimiter_header_and_comments_read_alike() {
+    let app = spawn_app();
+    let (stations, z) = sorel_columns();
+    let rows = |sep: &str| -> String {
+        stations
+            .iter()
+            .zip(&z)
+            .map(|(s, v)| format!("{s}{sep}{v}\n"))
+            .collect()
+    };
+    let reference = app
+        .post("/v1/analyses?speeds_kmh=80", "text/csv", rows(","))
+        .await
+        .json();
+    for (ct, body) in [
+        ("text/csv", format!("station_m,elevation_m\n{}", rows(","))),
+        (
+            "text/csv",
+            format!("# measured 2021\nstation;elevation\n{}", rows(";")),
+        ),
+        ("text/plain", rows("\t")),
+        (
+            "text/plain; charset=utf-8",
+            rows("   ").replace('\n', "\r\n"),
+        ),
+    ] {
+        let r = app.post("/v1/analyses?speeds_kmh=80", ct, body).await;
+        assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+        assert_eq!(r.json(), reference);
+    }
+}
+
+#[tokio::test]
+async fn one_column_with_spacing_and_millimetres() {
+    let app = spawn_app();
+    let z = class_c(4000);
+    let metres: String = z.iter().map(|v| format!("{v}\n")).collect();
+    let millimetres: String = z.iter().map(|v| format!("{}\n", v * 1000.0)).collect();
+    let a = app
+        .post(
+            "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
+            "text/csv",
+            metres,
+        )
+        .await
+        .json();
+    let b = app
+        .post(
+            "/v1/analyses?spacing_m=0.1&units=mm&speeds_kmh=80",
+            "text/csv",
+            millimetres,
+        )
+        .await
+        .json();
+    let (ia, ib) = (
+        a["iri"]["m_per_km"].as_f64().unwrap(),
+        b["iri"]["m_per_km"].as_f64().unwrap(),
+    );
+    assert!((ia - ib).abs() < 1e-9 * ia);
+    let (ga, gb) = (
+        a["iso8608"]["gd_n0_m3"].as_f64().unwrap(),
+        b["iso8608"]["gd_n0_m3"].as_f64().unwrap(),
+    );
+    assert!((ga - gb).abs() < 1e-9 * ga);
+    assert_eq!(a["iso8608"]["class"], "C");
+}
+
+#[tokio::test]
+async fn irregular_stations_are_resampled_and_flagged() {
+    let app = spawn_app();
+    let r = app
+        .post(
+            "/v1/analyses?speeds_kmh=80",
+            "text/plain",
+            read("examples/profiles/sorel_profile_2_irregular.txt"),
+        )
+        .await;
+    assert_eq!(r.status, 200);
+    let r = r.json();
+    assert_eq!(r["profile"]["resampled"], true);
+    assert!(r["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w.as_str().unwrap().contains("resampled")));
+    // At a requested 0.25 m the resampled road is the measured one to within the interpolation:
+    // the IRI of profile 1 and of its irregular copy resampled at 0.25 m agree to a few percent.
+    let at_quarter = app
+        .post(
+            "/v1/analyses?speeds_kmh=80&spacing_m=0.25",
+            "text/plain",
+            read("examples/profiles/sorel_profile_2_irregular.txt"),
+        )
+        .await
+        .json();
+    let uniform = app
+        .post("/v1/analyses?speeds_kmh=80", "text/plain", sorel())
+        .await
+        .json();
+    let (a, b) = (
+        at_quarter["iri"]["m_per_km"].as_f64().unwrap(),
+        uniform["iri"]["m_per_km"].as_f64().unwrap(),
+    );
+    assert_eq!(at_quarter["profile"]["spacing_m"], 0.25);
+    assert!((a / b - 1.0).abs() < 0.1, "{a} vs {b}");
+}
+
+#[tokio::test]
+async fn two_tracks_give_each_iri_the_mri_and_the_hri() {
+    let app = spawn_app();
+    let left = class_c(6000);
+    let right = ridespec::spectral::synthetic::iso_profile(6000, 0.1, 256e-6, 2.0, 43);
+    let csv: String = (0..6000)
+        .map(|i| format!("{},{},{}\n", i as f64 * 0.1, left[i], right[i]))
+        .collect();
+    let two = app
+        .post("/v1/analyses?speeds_kmh=80", "text/csv", csv)
+        .await
+        .json();
+    let single =
+        |z: Vec<f64>| json!({"profile": {"elevations": z, "spacing_m": 0.1}, "speeds_kmh": [80]});
+    let l = app
+        .post_json("/v1/analyses", &single(left.clone()))
+        .await
+        .json();
+    let r = app
+        .post_json("/v1/analyses", &single(right.clone()))
+        .await
+        .json();
+    let mean: Vec<f64> = left
+        .iter()
+        .zip(&right)
+        .map(|(a, b)| 0.5 * (a + b))
+        .collect();
+    let m = app.post_json("/v1/analyses", &single(mean)).await.json();
+    let iri = &two["iri"];
+    let f = |v: &Value| v.as_f64().unwrap();
+    assert_eq!(two["profile"]["tracks"], 2);
+    assert!((f(&iri["tracks"][0]["m_per_km"]) - f(&l["iri"]["m_per_km"])).abs() < 1e-12);
+    assert!((f(&iri["tracks"][1]["m_per_km"]) - f(&r["iri"]["m_per_km"])).abs() < 1e-12);
+    let mri = 0.5 * (f(&l["iri"]["m_per_km"]) + f(&r["iri"]["m_per_km"]));
+    assert!((f(&iri["mri_m_per_km"]) - mri).abs() < 1e-12);
+    assert!((f(&iri["m_per_km"]) - mri).abs() < 1e-12);
+    assert!((f(&iri["hri"]["m_per_km"]) - f(&m["iri"]["m_per_km"])).abs() < 1e-9);
+    // Averaging two independent tracks smooths the profile: HRI < MRI.
+    assert!(f(&iri["hri"]["m_per_km"]) < mri);
+    // The PSD is that of the mean profile (the stations give the spacing to within rounding).
+    let (a, b) = (
+        two["psd"]["gd_m3"].as_array().unwrap(),
+        m["psd"]["gd_m3"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert!((f(x) - f(y)).abs() <= 1e-9 * f(y), "{x} vs {y}");
+    }
+}
+
+#[tokio::test]
+async fn the_cli_prints_what_the_api_returns() {
+    let app = spawn_app();
+    let http = app
+        .post(
+            "/v1/analyses?speeds_kmh=25.6,120&iri_segment_m=50",
+            "text/plain",
+            sorel(),
+        )
+        .await
+        .json();
+    let args = AnalyzeArgs {
+        file: format!("{MANIFEST}/examples/profiles/sorel_profile_1.txt").into(),
+        spacing_m: None,
+        units: None,
+        speeds_kmh: Some("25.6,120".into()),
+        vehicle: Some("barbosa-2011".into()),
+        iri_segment_m: Some(50.0),
+        psd_segment_m: None,
+        max_samples: 1_000_000,
+        pretty: false,
+    };
+    let mut out = Vec::new();
+    ridespec::cli::analyze(&args, &mut out).unwrap();
+    let cli: Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(cli, http);
+    assert_eq!(cli["iri"]["segments"].as_array().unwrap().len(), 11);
+}
