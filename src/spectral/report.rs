@@ -65,7 +65,7 @@ pub struct IriReport {
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct Report {
     pub profile: ProfileSummary,
-    /// The PSD of the profile (of the mean of the tracks when there are several).
+    /// The PSD of the profile (the mean of the tracks' PSDs when there are several).
     pub psd: RoadPsd,
     /// `null` when no 1/3-octave band lies in the fit band (a warning says so).
     pub iso8608: Option<Iso8608>,
@@ -116,24 +116,15 @@ pub fn analyze(
         ));
     }
 
-    let mean = profile.mean_track();
     let tracks = profile.tracks();
     let start = profile.start_m();
-    let track_iris = tracks
-        .iter()
-        .map(|z| iri::track_iri(z, dx, start, segment_length_m))
-        .collect::<Result<Vec<_>, _>>()?;
-    let (iri_report, road_psd) = std::thread::scope(|scope| {
-        let psd = scope.spawn(|| psd::road_psd(&mean, dx, &options.psd));
-        let hri = (tracks.len() > 1)
-            .then(|| iri::track_iri(&mean, dx, start, segment_length_m))
-            .transpose();
-        let iri = summarise_iri(track_iris, hri, segment_length_m);
+    // The PSD on one thread, the IRIs on this one: they share nothing but the profile.
+    let (iri, road_psd) = std::thread::scope(|scope| {
+        let psd = scope.spawn(|| tracks_psd(tracks, dx, &options.psd));
+        let iri = tracks_iri(profile, segment_length_m);
         (iri, psd.join().expect("the PSD thread does not panic"))
     });
-    let iri = iri_report?;
-    let road_psd = road_psd?;
-    drop(mean);
+    let (iri, road_psd) = (iri?, road_psd?);
 
     let iso = iso8608::classify(&road_psd);
     if iso.is_none() {
@@ -184,21 +175,53 @@ pub fn analyze(
     })
 }
 
-fn summarise_iri(
-    tracks: Vec<TrackIri>,
-    hri: Result<Option<TrackIri>, InvalidInput>,
-    segment_length_m: f64,
-) -> Result<IriReport, InvalidInput> {
-    let hri = hri?;
+/// The PSD of one track, or the mean of the tracks' PSDs (each wheel path is a sample of the same
+/// road; the PSD of their mean would halve the power of independent tracks).
+fn tracks_psd(tracks: &[Vec<f64>], dx: f64, opts: &PsdOptions) -> Result<RoadPsd, InvalidInput> {
+    let mut psd = psd::road_psd(&tracks[0], dx, opts)?;
+    if tracks.len() > 1 {
+        for z in &tracks[1..] {
+            let (_, g, _) = psd::welch(z, dx, psd.segment_samples);
+            psd.gd_m3.iter_mut().zip(&g).for_each(|(a, b)| *a += b);
+        }
+        let scale = 1.0 / tracks.len() as f64;
+        psd.gd_m3.iter_mut().for_each(|a| *a *= scale);
+        psd.bands = psd::third_octave_bands(&psd.spatial_frequency_cpm, &psd.gd_m3);
+    }
+    Ok(psd)
+}
+
+/// Each track's IRI, and with several tracks the MRI and the HRI (IRI of their mean profile).
+fn tracks_iri(profile: &Profile, segment_length_m: f64) -> Result<IriReport, InvalidInput> {
+    let (dx, start) = (profile.spacing_m(), profile.start_m());
+    let tracks = profile
+        .tracks()
+        .iter()
+        .map(|z| iri::track_iri(z, dx, start, segment_length_m))
+        .collect::<Result<Vec<_>, _>>()?;
+    let hri = if tracks.len() > 1 {
+        Some(iri::track_iri(
+            &profile.mean_track(),
+            dx,
+            start,
+            segment_length_m,
+        )?)
+    } else {
+        None
+    };
+    Ok(summarise_iri(tracks, hri, segment_length_m))
+}
+
+fn summarise_iri(tracks: Vec<TrackIri>, hri: Option<TrackIri>, segment_length_m: f64) -> IriReport {
     if tracks.len() == 1 {
-        return Ok(IriReport {
+        return IriReport {
             m_per_km: tracks[0].m_per_km,
             segment_length_m,
             segments: tracks[0].segments.clone(),
             tracks,
             mri_m_per_km: None,
             hri,
-        });
+        };
     }
     let count = tracks.len() as f64;
     let mri = tracks.iter().map(|t| t.m_per_km).sum::<f64>() / count;
@@ -208,12 +231,12 @@ fn summarise_iri(
             ..tracks[0].segments[s].clone()
         })
         .collect();
-    Ok(IriReport {
+    IriReport {
         m_per_km: mri,
         segment_length_m,
         segments,
         tracks,
         mri_m_per_km: Some(mri),
         hri,
-    })
+    }
 }

@@ -216,15 +216,26 @@ async fn two_tracks_give_each_iri_the_mri_and_the_hri() {
     assert!((f(&iri["hri"]["m_per_km"]) - f(&m["iri"]["m_per_km"])).abs() < 1e-9);
     // Averaging two independent tracks smooths the profile: HRI < MRI.
     assert!(f(&iri["hri"]["m_per_km"]) < mri);
-    // The PSD is that of the mean profile (the stations give the spacing to within rounding).
-    let (a, b) = (
-        two["psd"]["gd_m3"].as_array().unwrap(),
-        m["psd"]["gd_m3"].as_array().unwrap(),
-    );
-    assert_eq!(a.len(), b.len());
-    for (x, y) in a.iter().zip(b) {
-        assert!((f(x) - f(y)).abs() <= 1e-9 * f(y), "{x} vs {y}");
+    // The PSD is the mean of the tracks' PSDs (the stations give the spacing to within rounding).
+    let g = |r: &Value| {
+        r["psd"]["gd_m3"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(f)
+            .collect::<Vec<f64>>()
+    };
+    let (both, gl, gr) = (g(&two), g(&l), g(&r));
+    assert_eq!(both.len(), gl.len());
+    for k in 0..both.len() {
+        let mean = 0.5 * (gl[k] + gr[k]);
+        assert!(
+            (both[k] - mean).abs() <= 1e-9 * mean,
+            "bin {k}: {} vs {mean}",
+            both[k]
+        );
     }
+    assert_eq!(two["iso8608"]["class"], "C");
 }
 
 #[tokio::test]
