@@ -47,7 +47,9 @@ impl GoldenCar {
         );
         let b = Vector4::new(0.0, 0.0, 0.0, K1 / MU);
         let st = (a * (spacing_m / SPEED_MPS)).exp();
-        let a_inv = a.try_inverse().expect("the Golden Car matrix is invertible");
+        let a_inv = a
+            .try_inverse()
+            .expect("the Golden Car matrix is invertible");
         let pr = a_inv * (st - Matrix4::identity()) * b;
         Self {
             st: std::array::from_fn(|i| std::array::from_fn(|j| st[(i, j)])),
@@ -64,7 +66,9 @@ impl GoldenCar {
 
     /// The initial state [s0, 0, s0, 0], s0 the slope from the start to 11 m (or to the end).
     pub fn initial_state(&self, z: &[f64]) -> [f64; 4] {
-        let i11 = ((INIT_LENGTH_M / self.spacing_m).round() as usize).min(z.len() - 1).max(1);
+        let i11 = ((INIT_LENGTH_M / self.spacing_m).round() as usize)
+            .min(z.len() - 1)
+            .max(1);
         let s0 = (z[i11] - z[0]) / (i11 as f64 * self.spacing_m);
         [s0, 0.0, s0, 0.0]
     }
@@ -113,12 +117,20 @@ pub struct TrackIri {
 }
 
 /// Segment length in steps and the number of segments, checked against [`MAX_SEGMENTS`].
-pub fn check_segment_length(segment_length_m: f64, spacing_m: f64, steps: usize) -> Result<usize, InvalidInput> {
+pub fn check_segment_length(
+    segment_length_m: f64,
+    spacing_m: f64,
+    steps: usize,
+) -> Result<usize, InvalidInput> {
     let field = "iri.segment_length_m";
     positive(field, segment_length_m)?;
     let per = (segment_length_m / spacing_m).round();
     if per < 1.0 {
-        return Err(InvalidInput::new(field, segment_length_m, format!("must be at least the spacing ({spacing_m} m)")));
+        return Err(InvalidInput::new(
+            field,
+            segment_length_m,
+            format!("must be at least the spacing ({spacing_m} m)"),
+        ));
     }
     let per = per.min(usize::MAX as f64) as usize;
     if steps.div_ceil(per) > MAX_SEGMENTS {
@@ -134,14 +146,22 @@ pub fn check_segment_length(segment_length_m: f64, spacing_m: f64, steps: usize)
 /// The IRI of `z` (m) at `spacing_m`, starting at station `start_m`, with segment IRIs every
 /// `segment_length_m`. Step i (driven by the slope from sample i) belongs to the segment holding
 /// station start + i dx; the state carries across segment boundaries.
-pub fn track_iri(z: &[f64], spacing_m: f64, start_m: f64, segment_length_m: f64) -> Result<TrackIri, InvalidInput> {
+pub fn track_iri(
+    z: &[f64],
+    spacing_m: f64,
+    start_m: f64,
+    segment_length_m: f64,
+) -> Result<TrackIri, InvalidInput> {
     let car = GoldenCar::new(spacing_m);
     let steps = car.steps(z.len());
     if steps == 0 {
         return Err(InvalidInput::new(
             "profile.elevations",
             format!("{} samples", z.len()),
-            format!("the IRI needs more than {} samples at this spacing", car.base_samples),
+            format!(
+                "the IRI needs more than {} samples at this spacing",
+                car.base_samples
+            ),
         ));
     }
     let per = check_segment_length(segment_length_m, spacing_m, steps)?;
@@ -158,7 +178,10 @@ pub fn track_iri(z: &[f64], spacing_m: f64, start_m: f64, segment_length_m: f64)
             m_per_km: 1000.0 * sum / (last - first) as f64,
         });
     }
-    Ok(TrackIri { m_per_km: 1000.0 * total / steps as f64, segments })
+    Ok(TrackIri {
+        m_per_km: 1000.0 * total / steps as f64,
+        segments,
+    })
 }
 
 /// The running IRI: entry i is the IRI from the start to station start + (i+1) dx (m/km).
@@ -205,11 +228,13 @@ mod tests {
             let k2 = f(std::array::from_fn(|i| x[i] + 0.5 * h * k1[i]));
             let k3 = f(std::array::from_fn(|i| x[i] + 0.5 * h * k2[i]));
             let k4 = f(std::array::from_fn(|i| x[i] + h * k3[i]));
-            x = std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            x = std::array::from_fn(|i| {
+                x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
         }
-        for i in 0..4 {
+        for (i, xi) in x.iter().enumerate() {
             let exact: f64 = (0..4).map(|j| car.st[i][j] * x_start[j]).sum::<f64>() + car.pr[i];
-            assert!((exact - x[i]).abs() < 1e-10, "{i}: {exact} vs {}", x[i]);
+            assert!((exact - xi).abs() < 1e-10, "{i}: {exact} vs {xi}");
         }
     }
 }

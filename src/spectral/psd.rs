@@ -77,12 +77,20 @@ pub fn default_segment_samples(samples: usize, spacing_m: f64) -> usize {
         (wanted as usize).next_power_of_two()
     };
     let quarter = samples / 4;
-    let cap = if quarter == 0 { 1 } else { 1usize << quarter.ilog2() };
+    let cap = if quarter == 0 {
+        1
+    } else {
+        1usize << quarter.ilog2()
+    };
     wanted.min(cap).min(MAX_SEGMENT_SAMPLES)
 }
 
 /// Resolve the segment size for a profile of `samples` at `spacing_m`.
-pub fn segment_samples(samples: usize, spacing_m: f64, opts: &PsdOptions) -> Result<usize, InvalidInput> {
+pub fn segment_samples(
+    samples: usize,
+    spacing_m: f64,
+    opts: &PsdOptions,
+) -> Result<usize, InvalidInput> {
     if samples < MIN_PROFILE_SAMPLES {
         return Err(InvalidInput::new(
             "profile.elevations",
@@ -100,7 +108,10 @@ pub fn segment_samples(samples: usize, spacing_m: f64, opts: &PsdOptions) -> Res
         return Err(InvalidInput::new(
             field,
             len,
-            format!("must span at least {MIN_SEGMENT_SAMPLES} samples ({} m)", MIN_SEGMENT_SAMPLES as f64 * spacing_m),
+            format!(
+                "must span at least {MIN_SEGMENT_SAMPLES} samples ({} m)",
+                MIN_SEGMENT_SAMPLES as f64 * spacing_m
+            ),
         ));
     }
     let most = samples.min(MAX_SEGMENT_SAMPLES);
@@ -135,7 +146,11 @@ pub fn segment_samples(samples: usize, spacing_m: f64, opts: &PsdOptions) -> Res
 /// assert!((power - 0.5e-6).abs() < 1e-9);
 /// ```
 pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>, usize) {
-    assert!(nperseg >= 2 && nperseg <= z.len(), "segment of {nperseg} samples for {} samples", z.len());
+    assert!(
+        nperseg >= 2 && nperseg <= z.len(),
+        "segment of {nperseg} samples for {} samples",
+        z.len()
+    );
     let n = nperseg;
     let hop = n - n / 2;
     let segments = (z.len() - n) / hop + 1;
@@ -144,11 +159,12 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>, usize) 
     // Periodic Hann window w_j = 0.5 - 0.5 cos(2 pi j / N), and w_j t_j with t_j = j - (N-1)/2 for
     // the detrend: y_j - mean - beta t_j, beta = sum(t y) / sum(t^2), is the least-squares residual.
     let centre = 0.5 * (n as f64 - 1.0);
+    let t: Vec<f64> = (0..n).map(|j| j as f64 - centre).collect();
     let window: Vec<f64> = (0..n)
         .map(|j| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * j as f64 / n as f64).cos())
         .collect();
-    let wt: Vec<f64> = window.iter().enumerate().map(|(j, w)| w * (j as f64 - centre)).collect();
-    let sum_t2: f64 = (0..n).map(|j| (j as f64 - centre).powi(2)).sum();
+    let wt: Vec<f64> = window.iter().zip(&t).map(|(w, tj)| w * tj).collect();
+    let sum_t2: f64 = t.iter().map(|tj| tj.powi(2)).sum();
     let sum_w2: f64 = window.iter().map(|w| w * w).sum();
 
     let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
@@ -157,16 +173,8 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>, usize) 
     let mut scratch = fft.make_scratch_vec();
     let mut acc = vec![0.0f64; bins];
 
-    for s in 0..segments {
-        let seg = &z[s * hop..s * hop + n];
-        // Sums of y - y_0 rather than y: absolute elevations (hundreds of metres) would otherwise
-        // cost their magnitude's rounding in the mean of every segment.
+    let mut one_segment = |seg: &[f64], (sum_y, sum_ty): (f64, f64)| {
         let origin = seg[0];
-        let (mut sum_y, mut sum_ty) = (0.0, 0.0);
-        for (j, &y) in seg.iter().enumerate() {
-            sum_y += y - origin;
-            sum_ty += (j as f64 - centre) * (y - origin);
-        }
         let mean = sum_y / n as f64;
         let beta = sum_ty / sum_t2;
         for (((x, &y), &w), &wtj) in input.iter_mut().zip(seg).zip(&window).zip(&wt) {
@@ -177,16 +185,62 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>, usize) 
         for (a, c) in acc.iter_mut().zip(&spectrum) {
             *a += c.norm_sqr();
         }
+    };
+    // The detrend sums are two serial chains of N additions per segment (their order fixes the
+    // result's rounding), so they are latency-bound: run SUM_LANES segments' chains side by side,
+    // each in its own order, then window, transform and accumulate the segments in order.
+    let mut s = 0;
+    while s + SUM_LANES <= segments {
+        let starts: [usize; SUM_LANES] = std::array::from_fn(|l| (s + l) * hop);
+        let sums = detrend_sums(z, starts, &t);
+        for (start, sum) in starts.into_iter().zip(sums) {
+            one_segment(&z[start..start + n], sum);
+        }
+        s += SUM_LANES;
+    }
+    for s in s..segments {
+        let [sum] = detrend_sums(z, [s * hop], &t);
+        one_segment(&z[s * hop..s * hop + n], sum);
     }
 
     let scale = dx / (sum_w2 * segments as f64);
     let last_doubled = if n % 2 == 0 { bins - 1 } else { bins };
     for (k, a) in acc.iter_mut().enumerate() {
-        *a *= if k == 0 || k >= last_doubled { scale } else { 2.0 * scale };
+        *a *= if k == 0 || k >= last_doubled {
+            scale
+        } else {
+            2.0 * scale
+        };
     }
     let df = 1.0 / (n as f64 * dx);
     let freqs = (0..bins).map(|k| k as f64 * df).collect();
     (freqs, acc, segments)
+}
+
+/// Segments whose detrend sums [`detrend_sums`] computes side by side.
+const SUM_LANES: usize = 4;
+
+/// For each segment `z[start..start + t.len()]`, the sums of y_j - y_0 and of t_j (y_j - y_0), each
+/// accumulated in order j = 0, 1, ... (so exactly as one segment at a time would), the `L`
+/// segments' chains interleaved so that they overlap in the pipeline.
+///
+/// Sums of y - y_0 rather than y: absolute elevations (hundreds of metres) would otherwise cost
+/// their magnitude's rounding in the mean of every segment.
+#[inline]
+fn detrend_sums<const L: usize>(z: &[f64], starts: [usize; L], t: &[f64]) -> [(f64, f64); L] {
+    let n = t.len();
+    let segs: [&[f64]; L] = starts.map(|s| &z[s..s + n]);
+    let origin: [f64; L] = std::array::from_fn(|l| segs[l][0]);
+    let mut sum_y = [0.0f64; L];
+    let mut sum_ty = [0.0f64; L];
+    for (j, &tj) in t.iter().enumerate() {
+        for l in 0..L {
+            let d = segs[l][j] - origin[l];
+            sum_y[l] += d;
+            sum_ty[l] += tj * d;
+        }
+    }
+    std::array::from_fn(|l| (sum_y[l], sum_ty[l]))
 }
 
 /// 1/3-octave band averages of the bins (freqs ascending), centres 0.1 x 2^(k/3) cycles/m,
@@ -271,7 +325,9 @@ mod tests {
         let mut state = 12345u64;
         let z: Vec<f64> = (0..1 << 16)
             .map(|_| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
             })
             .collect();
