@@ -1,5 +1,6 @@
 //! Command line and environment: every flag of `serve` is also a `RIDESPEC_*` variable.
 
+use crate::http::server::DEFAULT_HEADER_READ_TIMEOUT;
 use crate::http::{Settings, DEFAULT_BODY_LIMIT_BYTES, DEFAULT_MAX_SAMPLES};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::net::SocketAddr;
@@ -56,6 +57,10 @@ pub struct ServeArgs {
     /// Time for one request, body and analysis (seconds).
     #[arg(long, env = "RIDESPEC_REQUEST_TIMEOUT_S", default_value_t = 30.0)]
     pub request_timeout_s: f64,
+    /// Time a client has to send its request line and headers, and the longest a keep-alive
+    /// connection may sit idle (seconds). Slow-header clients are disconnected after it.
+    #[arg(long, env = "RIDESPEC_HEADER_TIMEOUT_S", default_value_t = DEFAULT_HEADER_READ_TIMEOUT.as_secs_f64())]
+    pub header_timeout_s: f64,
     /// Origins allowed by CORS, comma-separated (`*` for any); none by default.
     #[arg(long, env = "RIDESPEC_CORS_ORIGINS", value_delimiter = ',')]
     pub cors_origins: Vec<String>,
@@ -95,6 +100,10 @@ impl ServeArgs {
         if timeout.is_zero() {
             return Err("--request-timeout-s must be greater than zero".into());
         }
+        let header_timeout = seconds("--header-timeout-s", self.header_timeout_s)?;
+        if header_timeout.is_zero() {
+            return Err("--header-timeout-s must be greater than zero".into());
+        }
         Ok(Settings {
             body_limit_bytes: self.body_limit_bytes,
             max_samples: self.max_samples,
@@ -114,6 +123,7 @@ impl ServeArgs {
                 .filter(|t| !t.is_empty())
                 .collect(),
             drain_delay: seconds("--drain-delay-s", self.drain_delay_s)?,
+            header_read_timeout: header_timeout,
         })
     }
 
@@ -157,4 +167,36 @@ pub struct AnalyzeArgs {
     /// Pretty-print the JSON.
     #[arg(long)]
     pub pretty: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(args: &[&str]) -> Result<Settings, String> {
+        let cli = Cli::try_parse_from(std::iter::once("ridespec").chain(args.iter().copied()))
+            .map_err(|e| e.to_string())?;
+        cli.serve.settings()
+    }
+
+    #[test]
+    fn the_header_timeout_defaults_to_ten_seconds_and_is_configurable() {
+        assert_eq!(
+            settings(&[]).unwrap().header_read_timeout,
+            DEFAULT_HEADER_READ_TIMEOUT
+        );
+        assert_eq!(DEFAULT_HEADER_READ_TIMEOUT, Duration::from_secs(10));
+        assert_eq!(
+            settings(&["--header-timeout-s", "2.5"])
+                .unwrap()
+                .header_read_timeout,
+            Duration::from_millis(2500)
+        );
+        for bad in ["0", "-1", "NaN", "inf"] {
+            assert!(
+                settings(&["--header-timeout-s", bad]).is_err(),
+                "accepted {bad}"
+            );
+        }
+    }
 }

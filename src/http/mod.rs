@@ -55,6 +55,8 @@ pub struct Settings {
     pub api_tokens: Vec<String>,
     /// Time `/readyz` reports draining before the listener closes, so load balancers see it.
     pub drain_delay: Duration,
+    /// Time a client has to send its request line and headers (also the idle keep-alive limit).
+    pub header_read_timeout: Duration,
 }
 
 impl Default for Settings {
@@ -71,6 +73,7 @@ impl Default for Settings {
             cors_origins: Vec::new(),
             api_tokens: Vec::new(),
             drain_delay: Duration::ZERO,
+            header_read_timeout: server::DEFAULT_HEADER_READ_TIMEOUT,
         }
     }
 }
