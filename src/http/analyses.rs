@@ -35,7 +35,14 @@ pub struct MultipartUpload {
     request_body(
         description = "The profile and the analysis settings",
         content(
-            (AnalysisRequest = "application/json"),
+            (AnalysisRequest = "application/json", example = json!({
+                "profile": {
+                    "elevations": [0.0, 0.004, -0.002, 0.003, 0.001, -0.001],
+                    "stations_m": [0, 20, 40, 60, 80, 100],
+                    "spacing_m": 0.25
+                },
+                "speeds_kmh": [25.6, 120]
+            })),
             (String = "text/csv"),
             (String = "text/plain"),
             (MultipartUpload = "multipart/form-data"),
@@ -147,7 +154,8 @@ async fn read_multipart(
             }
             "options" => {
                 let bytes = field.bytes().await.map_err(multipart_error)?;
-                options = Some(parse_json(&bytes)?);
+                // `null`, as for any optional JSON field, is no options.
+                options = parse_json::<Option<AnalysisSettings>>(&bytes)?;
             }
             other => {
                 return Err(AppError::Invalid(crate::spectral::InvalidInput::new(

@@ -11,15 +11,23 @@ use utoipa::ToSchema;
 
 #[derive(Debug, Serialize, ToSchema)]
 pub struct Status {
-    /// `ok`, `ready` or `draining`.
-    pub status: &'static str,
+    pub status: Health,
+}
+
+/// `ok` (alive), `ready` (serving) or `draining` (shutting down).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Health {
+    Ok,
+    Ready,
+    Draining,
 }
 
 /// Liveness: the process is up.
 #[utoipa::path(get, path = "/healthz", tag = "operations",
     responses((status = 200, description = "Alive", body = Status)))]
 pub async fn healthz() -> Json<Status> {
-    Json(Status { status: "ok" })
+    Json(Status { status: Health::Ok })
 }
 
 /// Readiness: 200 while serving, 503 once draining for shutdown.
@@ -29,11 +37,16 @@ pub async fn readyz(State(state): State<AppState>) -> Response {
     if state.draining.load(Ordering::SeqCst) {
         (
             StatusCode::SERVICE_UNAVAILABLE,
-            Json(Status { status: "draining" }),
+            Json(Status {
+                status: Health::Draining,
+            }),
         )
             .into_response()
     } else {
-        Json(Status { status: "ready" }).into_response()
+        Json(Status {
+            status: Health::Ready,
+        })
+        .into_response()
     }
 }
 

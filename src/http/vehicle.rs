@@ -3,9 +3,9 @@
 use super::body::JsonBody;
 use super::error::{AppError, Problem};
 use super::{json_bytes, AppState};
-use crate::request::{ModesRequest, ResponseRequest, VehicleSpec};
+use crate::request::{ModesRequest, ResponseInputs, ResponseRequest, VehicleSpec};
 use crate::spectral::halfcar::{self, Mode, Preset, Vehicle};
-use crate::spectral::response::{self, Road, SpeedResponse};
+use crate::spectral::response::{self, SpeedResponse};
 use axum::extract::State;
 use axum::response::Response;
 use axum::Json;
@@ -28,14 +28,18 @@ pub struct VehicleResponse {
 
 /// The vehicle presets; the first is the default.
 #[utoipa::path(get, path = "/v1/vehicle/presets", tag = "vehicle",
-    responses((status = 200, description = "The presets", body = [Preset])))]
+    responses(
+        (status = 200, description = "The presets", body = [Preset]),
+        (status = 401, description = "Missing or wrong bearer token", body = Problem, content_type = "application/problem+json"),
+    ))]
 pub async fn presets() -> Json<Vec<Preset>> {
     Json(halfcar::presets())
 }
 
 /// The half-car's modal table: natural and damped frequencies, damping ratios, mode shapes.
 #[utoipa::path(post, path = "/v1/vehicle/modes", tag = "vehicle",
-    request_body(content = ModesRequest, description = "The vehicle (default `barbosa-2011`); an empty body is the default"),
+    request_body(content = Option<ModesRequest>, description = "The vehicle (default `barbosa-2011`); an empty body is the default",
+        example = json!({"vehicle": {"preset": "barbosa-2011"}})),
     responses(
         (status = 200, description = "The modal table", body = ModesResponse),
         (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
@@ -47,8 +51,10 @@ pub async fn presets() -> Json<Vec<Preset>> {
     ))]
 pub async fn modes(
     State(state): State<AppState>,
-    JsonBody(req): JsonBody<ModesRequest>,
+    JsonBody(req): JsonBody<Option<ModesRequest>>,
 ) -> Result<Response, AppError> {
+    // No body, `{}` and `null` are all the default vehicle.
+    let req = req.unwrap_or_default();
     let admission = state.compute.admit()?;
     let vehicle = VehicleSpec::resolve(req.vehicle.as_ref())?;
     let body = state
@@ -64,7 +70,12 @@ pub async fn modes(
 
 /// Vertical and pitch inertance at each speed, with the ride response to a model road if given.
 #[utoipa::path(post, path = "/v1/vehicle/response", tag = "vehicle",
-    request_body(content = ResponseRequest, description = "Vehicle, speeds, grid and an optional model road"),
+    request_body(content = ResponseRequest, description = "Vehicle, speeds, grid and an optional model road",
+        example = json!({
+            "speeds_kmh": [25.6, 120],
+            "frequency": {"min_hz": 0.5, "max_hz": 30, "points": 60, "scale": "log"},
+            "road": {"iso_class": "C"}
+        })),
     responses(
         (status = 200, description = "The response at each speed", body = VehicleResponse),
         (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
@@ -79,13 +90,12 @@ pub async fn response(
     JsonBody(req): JsonBody<ResponseRequest>,
 ) -> Result<Response, AppError> {
     let admission = state.compute.admit()?;
-    let vehicle = VehicleSpec::resolve(req.vehicle.as_ref())?;
-    let road = match &req.road {
-        None => Road::None,
-        Some(r) => r.resolve()?,
-    };
-    let grid = req.frequency.unwrap_or_default();
-    let speeds = req.speeds_kmh;
+    let ResponseInputs {
+        vehicle,
+        speeds_kmh: speeds,
+        grid,
+        road,
+    } = req.resolve()?;
     let body = state
         .compute
         .run(&admission, move || -> Result<Vec<u8>, AppError> {
