@@ -36,6 +36,11 @@ use tower::ServiceExt;
 /// Default time a client has to send its request line and headers.
 pub const DEFAULT_HEADER_READ_TIMEOUT: Duration = Duration::from_secs(10);
 
+/// A connection's read buffer at most (hyper's default is ~400 KiB): what every open connection may
+/// hold whatever the admission limit, so it bounds memory under many connections. Request heads
+/// must fit in it.
+const READ_BUFFER_BYTES: usize = 64 * 1024;
+
 /// Most of an abandoned request body read and discarded before its connection closes.
 const LINGER_BYTES: u64 = 4 * 1024 * 1024;
 /// Longest an abandoned request body is read before its connection closes.
@@ -99,6 +104,7 @@ fn http_builder(settings: &Settings) -> http1::Builder {
     let mut http = http1::Builder::new();
     http.timer(TokioTimer::new())
         .header_read_timeout(settings.header_read_timeout)
+        .max_buf_size(READ_BUFFER_BYTES)
         .keep_alive(true);
     http
 }
