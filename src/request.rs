@@ -11,7 +11,7 @@
 
 use crate::formats::TableOptions;
 use crate::spectral::halfcar::{self, Axle, Vehicle};
-use crate::spectral::psd::{self, PsdOptions, MIN_PROFILE_SAMPLES, MIN_SEGMENT_SAMPLES};
+use crate::spectral::psd::{PsdOptions, MIN_PROFILE_SAMPLES};
 use crate::spectral::report::DEFAULT_SPEEDS_KMH;
 use crate::spectral::response::{self, FrequencyGrid, Road, Scale};
 use crate::spectral::{analyze, AnalysisOptions, InvalidInput, Profile, Report, Units};
@@ -704,33 +704,7 @@ pub fn run_analysis(
 ) -> Result<Report, InvalidInput> {
     check_profile(profile)?;
     let (vehicle, options) = settings.resolve()?;
-    check_default_segment(profile, &options.psd)?;
     analyze(profile, &vehicle, &options)
-}
-
-/// The default Welch segment (the smallest power of two of samples spanning 91 m) is a single
-/// sample at a spacing of 91 m or more, and under [`MIN_SEGMENT_SAMPLES`] from 91/16 m: there a
-/// request must name its segment (the core would otherwise be handed a segment it cannot use).
-fn check_default_segment(profile: &Profile, psd: &PsdOptions) -> Result<(), InvalidInput> {
-    if psd.segment_length_m.is_some() || profile.samples() < MIN_PROFILE_SAMPLES {
-        return Ok(());
-    }
-    let dx = profile.spacing_m();
-    let n = psd::default_segment_samples(profile.samples(), dx);
-    if n >= MIN_SEGMENT_SAMPLES {
-        return Ok(());
-    }
-    Err(InvalidInput::new(
-        "psd.segment_length_m",
-        "missing",
-        format!(
-            "the default segment ({:.0} m) holds {n} samples at a spacing of {dx} m, fewer than \
-             {MIN_SEGMENT_SAMPLES}: give psd.segment_length_m (psd_segment_m in a query) of at \
-             least {} m",
-            psd::DEFAULT_MIN_SEGMENT_LENGTH_M,
-            MIN_SEGMENT_SAMPLES as f64 * dx
-        ),
-    ))
 }
 
 /// Options of a delimited-text upload, from the query string (or the CLI's flags).

@@ -68,9 +68,12 @@ pub struct RoadPsd {
 }
 
 /// The default Welch segment: the smallest power of two of samples spanning at least
-/// [`DEFAULT_MIN_SEGMENT_LENGTH_M`], but at most the largest power of two <= samples/4.
+/// [`DEFAULT_MIN_SEGMENT_LENGTH_M`] (and at least [`MIN_SEGMENT_SAMPLES`], which at a spacing of
+/// 91/16 m or more already spans it), but at most the largest power of two <= samples/4.
 pub fn default_segment_samples(samples: usize, spacing_m: f64) -> usize {
-    let wanted = (DEFAULT_MIN_SEGMENT_LENGTH_M / spacing_m).ceil().max(1.0);
+    let wanted = (DEFAULT_MIN_SEGMENT_LENGTH_M / spacing_m)
+        .ceil()
+        .max(MIN_SEGMENT_SAMPLES as f64);
     let wanted = if wanted >= MAX_SEGMENT_SAMPLES as f64 {
         MAX_SEGMENT_SAMPLES
     } else {
@@ -314,6 +317,9 @@ mod tests {
         // Capped at the largest power of two <= N/4.
         assert_eq!(default_segment_samples(1000, 0.25), 128);
         assert_eq!(default_segment_samples(121, 0.25), 16);
+        // Coarse spacings still get a segment a PSD can be made of.
+        assert_eq!(default_segment_samples(1000, 10.0), 16);
+        assert_eq!(default_segment_samples(64, 100.0), 16);
     }
 
     #[test]

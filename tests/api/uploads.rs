@@ -266,3 +266,18 @@ async fn the_cli_prints_what_the_api_returns() {
     assert_eq!(cli, http);
     assert_eq!(cli["iri"]["segments"].as_array().unwrap().len(), 11);
 }
+
+#[tokio::test]
+async fn a_coarse_spacing_gets_the_minimum_segment_not_a_panic() {
+    // At 10 m the 91 m rule alone would ask for a 16-sample-or-less segment; the minimum (16) holds.
+    let app = spawn_app();
+    let z = class_c(200);
+    let r = app
+        .post_json(
+            "/v1/analyses",
+            &json!({"profile": {"elevations": z, "spacing_m": 10.0}, "speeds_kmh": [80]}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    assert_eq!(r.json()["psd"]["segment_samples"], 16);
+}
