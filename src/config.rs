@@ -51,7 +51,7 @@ pub struct ServeArgs {
     /// Analyses at once (default: the number of cores).
     #[arg(long, env = "RIDESPEC_WORKERS")]
     pub workers: Option<usize>,
-    /// Requests admitted beyond the workers (default: 4 per worker); past it, 503 with Retry-After.
+    /// Requests admitted beyond the workers (default: 8 per worker); past it, 503 with Retry-After.
     #[arg(long, env = "RIDESPEC_QUEUE")]
     pub queue: Option<usize>,
     /// Time for one request, body and analysis (seconds).
@@ -108,7 +108,7 @@ impl ServeArgs {
             body_limit_bytes: self.body_limit_bytes,
             max_samples: self.max_samples,
             workers,
-            queue: self.queue.unwrap_or(4 * workers),
+            queue: self.queue.unwrap_or(crate::http::QUEUE_PER_WORKER * workers),
             request_timeout: timeout,
             cors_origins: self
                 .cors_origins

@@ -36,6 +36,9 @@ use utoipa_swagger_ui::SwaggerUi;
 pub const DEFAULT_BODY_LIMIT_BYTES: usize = 64 * 1024 * 1024;
 /// Default sample limit per profile (per track): 20 M.
 pub const DEFAULT_MAX_SAMPLES: usize = 20_000_000;
+/// Requests admitted per worker beyond the workers, by default: enough that a dashboard fleet of
+/// 16 connections on 2 cores is queued rather than refused, few enough to bound what waits.
+pub const QUEUE_PER_WORKER: usize = 8;
 /// Default request timeout.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(30);
 
@@ -68,7 +71,7 @@ impl Default for Settings {
             body_limit_bytes: DEFAULT_BODY_LIMIT_BYTES,
             max_samples: DEFAULT_MAX_SAMPLES,
             workers,
-            queue: 4 * workers,
+            queue: QUEUE_PER_WORKER * workers,
             request_timeout: DEFAULT_TIMEOUT,
             cors_origins: Vec::new(),
             api_tokens: Vec::new(),
