@@ -22,7 +22,10 @@ venv=target/contract-venv
 work=target/contract
 server_bin=${CARGO_TARGET_DIR:-target}/debug/ridespec
 
-cargo build --locked --bin ridespec
+# The debug server binary, as `cargo test` builds it for the integration tests: after .ci/run's
+# test step this is a no-op, where `cargo build --bin ridespec` would rebuild the dependencies
+# (a build without dev-dependencies resolves their features differently: minutes on 2 cores).
+cargo test --locked --no-run --quiet
 
 if ! "$venv/bin/schemathesis" --version 2>/dev/null | grep -qF "version $SCHEMATHESIS_VERSION"; then
     rm -rf "$venv"
