@@ -1,0 +1,92 @@
+//! Arbitrary bytes as the JSON body of each POST resource, through the same calls the handlers make:
+//! * `AnalysisRequest` (`POST /v1/analyses`): split, into_profile, run_analysis;
+//! * `ModesRequest` (`POST /v1/vehicle/modes`): the vehicle resolved, `halfcar::modes`;
+//! * `ResponseRequest` (`POST /v1/vehicle/response`): vehicle and road resolved, `response::responses`.
+//!
+//! Asserted: no panic, and every number of every result finite (a rejection is an `InvalidInput`,
+//! which is fine).
+
+#![no_main]
+
+mod common;
+
+use libfuzzer_sys::fuzz_target;
+use ridespec::request::{
+    run_analysis, AnalysisRequest, ModesRequest, ResponseRequest, VehicleSpec,
+};
+use ridespec::spectral::halfcar;
+use ridespec::spectral::response;
+
+/// The fuzz service's sample limit (checked before the profile is built, as the handler does).
+const MAX_SAMPLES: usize = 20_000;
+
+fn analysis(data: &[u8]) {
+    let Ok(request) = serde_json::from_slice::<AnalysisRequest>(data) else {
+        return;
+    };
+    if request.profile.samples() > MAX_SAMPLES {
+        return;
+    }
+    let (profile, settings) = request.split();
+    if let (true, Some(stations)) = (common::gates_on(), &profile.stations_m) {
+        if common::resamples_hugely(stations, profile.spacing_m) {
+            return; // known bug 1: unbounded resampling
+        }
+    }
+    let Ok(profile) = profile.into_profile() else {
+        return;
+    };
+    // Irregular stations are resampled: keep the run fast.
+    if profile.samples() > MAX_SAMPLES {
+        return;
+    }
+    if let Ok(report) = run_analysis(&profile, &settings) {
+        if let Err(e) = common::check_report(&report) {
+            panic!("non-finite analysis output: {e}");
+        }
+    }
+}
+
+fn modes(data: &[u8]) {
+    let Ok(request) = serde_json::from_slice::<ModesRequest>(data) else {
+        return;
+    };
+    let Ok(vehicle) = VehicleSpec::resolve(request.vehicle.as_ref()) else {
+        return;
+    };
+    if let Ok(modes) = halfcar::modes(&vehicle) {
+        if let Err(e) = common::check_modes(&modes) {
+            panic!("non-finite modes for {vehicle:?}: {e}");
+        }
+    }
+}
+
+fn responses(data: &[u8]) {
+    let Ok(request) = serde_json::from_slice::<ResponseRequest>(data) else {
+        return;
+    };
+    // As the handler: the request resolved (checked), then the core.
+    let Ok(inputs) = request.resolve() else {
+        return;
+    };
+    let Ok(out) = response::responses(
+        &inputs.vehicle,
+        &inputs.speeds_kmh,
+        &inputs.grid,
+        &inputs.road,
+    ) else {
+        return;
+    };
+    let json = serde_json::to_value(&out).expect("responses serialise");
+    if let Err(e) = common::check_responses(&out)
+        .and_then(|()| common::check_json_nulls(&json, "", common::RESPONSES_NULLABLE))
+    {
+        panic!("non-finite response output: {e}");
+    }
+}
+
+fuzz_target!(|data: &[u8]| {
+    analysis(data);
+    modes(data);
+    responses(data);
+});

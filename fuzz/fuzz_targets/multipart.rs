@@ -1,0 +1,138 @@
+//! Arbitrary bytes as a `multipart/form-data` body (boundary `FUZZ`) through the real router,
+//! `POST /v1/analyses`, on one current-thread runtime made once.
+//!
+//! Input layout (so that a seed is a multipart body with two bytes in front):
+//! * byte 0: the query string — see `QUERIES`;
+//! * byte 1: how the body arrives: 0 = one frame, else frames of 1..=byte1 bytes;
+//! * the rest: the body.
+//!
+//! Asserted: never a 5xx; every answer is JSON; a 200's JSON holds `null` only where the report
+//! has an optional field (a NaN or an infinity is serialised as `null`).
+
+#![no_main]
+
+mod common;
+
+use axum::body::{Body, Bytes};
+use axum::http::{header, Request};
+use axum::Router;
+use http_body_util::BodyExt;
+use libfuzzer_sys::fuzz_target;
+use std::sync::OnceLock;
+use tower::ServiceExt;
+
+const QUERIES: [&str; 8] = [
+    "",
+    "?spacing_m=0.25",
+    "?spacing_m=0.1&units=mm",
+    "?spacing_m=1&speeds_kmh=25.6,120",
+    "?iri_segment_m=10&psd_segment_m=20",
+    "?spacing_m=0.25&frequency_scale=log&frequency_points=50",
+    "?vehicle=barbosa-2011&start_m=100&spacing_m=0.05",
+    "?spacing_m=0.3",
+];
+
+struct Fixture {
+    runtime: tokio::runtime::Runtime,
+    router: Router,
+}
+
+fn fixture() -> &'static Fixture {
+    static FIXTURE: OnceLock<Fixture> = OnceLock::new();
+    FIXTURE.get_or_init(|| Fixture {
+        runtime: tokio::runtime::Builder::new_current_thread()
+            .enable_time()
+            .build()
+            .expect("a runtime"),
+        router: ridespec::http::app(&ridespec::http::Settings {
+            body_limit_bytes: 1 << 20,
+            max_samples: 20_000,
+            ..Default::default()
+        }),
+    })
+}
+
+fn frames(body: &[u8], seed: u8) -> Vec<Result<Bytes, std::io::Error>> {
+    if seed == 0 {
+        return vec![Ok(Bytes::copy_from_slice(body))];
+    }
+    let mut out = Vec::new();
+    let mut state = u32::from(seed).wrapping_mul(2_654_435_761) | 1;
+    let mut rest = body;
+    while !rest.is_empty() {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        let n = (1 + state % u32::from(seed)) as usize;
+        let (a, b) = rest.split_at(n.min(rest.len()));
+        out.push(Ok(Bytes::copy_from_slice(a)));
+        rest = b;
+    }
+    out
+}
+
+/// Known bug 1 (see common::resampled_samples): whether the profile part, read as the handler
+/// reads it, has stations that would resample to more than a million samples.
+fn profile_resamples_hugely(runtime: &tokio::runtime::Runtime, query: &str, body: &[u8]) -> bool {
+    let spacing = query
+        .split(['?', '&'])
+        .find_map(|kv| kv.strip_prefix("spacing_m="))
+        .and_then(|v| v.parse::<f64>().ok());
+    let stream =
+        futures_util::stream::iter([Ok::<_, std::io::Error>(Bytes::copy_from_slice(body))]);
+    let mut multipart = multer::Multipart::new(stream, "FUZZ");
+    runtime.block_on(async {
+        while let Ok(Some(field)) = multipart.next_field().await {
+            if field.name() != Some("profile") {
+                continue;
+            }
+            let Ok(bytes) = field.bytes().await else {
+                return false;
+            };
+            return match ridespec::formats::read_text(&bytes, 20_000) {
+                Ok(t) if t.columns.len() > 1 => common::resamples_hugely(&t.columns[0], spacing),
+                _ => false,
+            };
+        }
+        false
+    })
+}
+
+fuzz_target!(|data: &[u8]| {
+    let [query, split, body @ ..] = data else {
+        return;
+    };
+    let f = fixture();
+    let query = QUERIES[(query & 7) as usize];
+    if common::gates_on() && profile_resamples_hugely(&f.runtime, query, body) {
+        return; // known bug 1: unbounded resampling
+    }
+    let req = Request::post(format!("/v1/analyses{query}"))
+        .header(header::CONTENT_TYPE, "multipart/form-data; boundary=FUZZ")
+        .body(Body::from_stream(futures_util::stream::iter(frames(
+            body, *split,
+        ))))
+        .expect("a request");
+    let (status, bytes) = f.runtime.block_on(async {
+        let res = f.router.clone().oneshot(req).await.expect("infallible");
+        let status = res.status();
+        let bytes = res
+            .into_body()
+            .collect()
+            .await
+            .expect("a response body")
+            .to_bytes();
+        (status, bytes)
+    });
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(!status.is_server_error(), "{status}: {text}");
+    let json: serde_json::Value = serde_json::from_slice(&bytes)
+        .unwrap_or_else(|e| panic!("{status}, not JSON ({e}): {text}"));
+    if status.is_success() {
+        if let Err(e) = common::check_json_nulls(&json, "", common::REPORT_NULLABLE)
+            .and_then(|()| common::check_responses_json(&json["responses"]))
+        {
+            panic!("non-finite output: {e}");
+        }
+    }
+});

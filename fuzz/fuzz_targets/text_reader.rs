@@ -1,0 +1,106 @@
+//! Arbitrary bytes through the delimited-text reader, in arbitrary chunks, then into a profile and,
+//! when one is accepted and small, through the whole analysis.
+//!
+//! Input layout (so that a seed is a profile file with two bytes in front):
+//! * byte 0: the table options (spacing, units, start) — see `OPTIONS`;
+//! * byte 1: the chunking: 0 = one piece, else a seed for chunk lengths 1..=byte1;
+//! * the rest: the upload.
+//!
+//! Asserted: no panic; reading in chunks gives exactly what reading in one piece gives; a report
+//! has only finite numbers.
+
+#![no_main]
+
+mod common;
+
+use libfuzzer_sys::fuzz_target;
+use ridespec::formats::{table_to_profile, TableOptions, TextReader};
+use ridespec::request::{run_analysis, AnalysisSettings};
+use ridespec::spectral::Units;
+
+/// Rows the reader takes (the fuzz service's sample limit).
+const MAX_ROWS: usize = 20_000;
+/// Largest profile analysed (samples per track, after any resampling).
+const MAX_ANALYSED: usize = 20_000;
+
+const SPACINGS: [Option<f64>; 8] = [
+    None,
+    Some(0.25),
+    Some(0.1),
+    Some(1.0),
+    Some(0.05),
+    Some(1e-3),
+    Some(3.0),
+    Some(0.3),
+];
+
+fn options(b: u8) -> TableOptions {
+    TableOptions {
+        spacing_m: SPACINGS[(b & 7) as usize],
+        units: if b & 8 == 0 { Units::M } else { Units::Mm },
+        start_m: match (b >> 4) & 3 {
+            0 => None,
+            1 => Some(0.0),
+            2 => Some(478.0),
+            _ => Some(-1e4),
+        },
+    }
+}
+
+fn chunks(text: &[u8], seed: u8) -> Vec<&[u8]> {
+    if seed == 0 {
+        return vec![text];
+    }
+    let mut out = Vec::new();
+    let mut state = u32::from(seed).wrapping_mul(2_654_435_761) | 1;
+    let mut rest = text;
+    while !rest.is_empty() {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        let n = (1 + state % u32::from(seed)) as usize;
+        let (a, b) = rest.split_at(n.min(rest.len()));
+        out.push(a);
+        rest = b;
+    }
+    out
+}
+
+fuzz_target!(|data: &[u8]| {
+    let [opt, split, text @ ..] = data else {
+        return;
+    };
+
+    let whole = {
+        let mut r = TextReader::new(MAX_ROWS);
+        r.feed(text).and_then(|()| r.finish())
+    };
+    let chunked = {
+        let mut r = TextReader::new(MAX_ROWS);
+        chunks(text, *split)
+            .into_iter()
+            .try_for_each(|c| r.feed(c))
+            .and_then(|()| r.finish())
+    };
+    assert_eq!(whole, chunked, "chunking changed the result");
+
+    let Ok(table) = whole else { return };
+    let opts = options(*opt);
+    if common::gates_on()
+        && table.columns.len() > 1
+        && common::resamples_hugely(&table.columns[0], opts.spacing_m)
+    {
+        return; // known bug 1: unbounded resampling
+    }
+    let Ok(profile) = table_to_profile(table, &opts) else {
+        return;
+    };
+    if profile.samples() > MAX_ANALYSED {
+        return;
+    }
+    if let Ok(report) = run_analysis(&profile, &AnalysisSettings::default()) {
+        if let Err(e) = common::check_report(&report) {
+            panic!("non-finite output: {e}");
+        }
+    }
+});

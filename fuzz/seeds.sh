@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Write the small seed corpora of the three fuzz targets into fuzz/corpus/ (gitignored), from the
+# example profiles and fixtures. Each text_reader / multipart seed starts with two option bytes
+# (see the targets' headers); json_body seeds are plain JSON bodies.
+set -euo pipefail
+cd "$(dirname "$0")"
+root=..
+c=corpus
+mkdir -p "$c/text_reader" "$c/json_body" "$c/multipart"
+
+# text_reader: <options byte><chunking byte><text>
+seed() { # name, options byte (octal), chunking byte (octal), file with the text
+    { printf "\\$2\\$3"; cat "$4"; } >"$c/text_reader/$1"
+}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+head -n 200 "$root/examples/profiles/sorel_profile_1.txt" >"$tmp/sorel1"
+head -n 150 "$root/examples/profiles/sorel_profile_2_irregular.txt" >"$tmp/sorel2"
+head -n 120 "$root/examples/profiles/synthetic_class_c.csv" >"$tmp/classc"
+cp "$root/tests/fixtures/bump_profile_dx0.25_mm.csv" "$tmp/bump"
+# One column of elevations (needs a spacing), semicolons with CRLF, tabs with comments.
+awk 'NR > 1 { split($0, f, ","); print f[2] }' "$tmp/bump" >"$tmp/onecol"
+awk 'NR == 1 { print "x;z\r"; next } { gsub(/,/, ";"); print $0 "\r" }' "$tmp/bump" >"$tmp/semicolon"
+awk 'NR % 10 == 0 { print "# comment " NR } { print $1 "\t" $2 "  # tail" }' "$tmp/sorel1" >"$tmp/tabs"
+seed sorel1 000 000 "$tmp/sorel1"
+seed sorel1_chunked 000 007 "$tmp/sorel1"
+seed sorel2 000 021 "$tmp/sorel2"
+seed sorel2_spacing 001 000 "$tmp/sorel2"
+seed classc_mm 010 003 "$tmp/classc"
+seed bump_mm 010 000 "$tmp/bump"
+seed onecol 001 005 "$tmp/onecol"
+seed onecol_mm_start 031 000 "$tmp/onecol"
+seed semicolon 010 002 "$tmp/semicolon"
+seed tabs 000 377 "$tmp/tabs"
+
+# json_body: an analysis request, a modes request, a response request.
+elev=$(awk 'NR > 1 { split($0, f, ","); printf "%s%s", (NR > 2 ? "," : ""), f[2] }' "$tmp/bump")
+printf '{"profile":{"elevations":[%s],"spacing_m":0.25,"units":"mm"}}' "$elev" >"$c/json_body/analysis"
+printf '{"profile":{"elevations":[%s],"spacing_m":0.25,"units":"mm","start_m":10},"speeds_kmh":[25.6,120],"iri":{"segment_length_m":10},"psd":{"segment_length_m":8},"frequency":{"min_hz":0.5,"max_hz":30,"points":64,"scale":"log"},"vehicle":{"preset":"barbosa-2011"}}' "$elev" >"$c/json_body/analysis_options"
+stations=$(awk 'NR > 1 && NR < 140 { printf "%s%s", (NR > 2 ? "," : ""), $1 }' "$tmp/sorel2")
+elevs=$(awk 'NR > 1 && NR < 140 { printf "%s%s", (NR > 2 ? "," : ""), $2 }' "$tmp/sorel2")
+printf '{"profile":{"tracks":[[%s],[%s]],"stations_m":[%s]}}' "$elevs" "$elevs" "$stations" >"$c/json_body/analysis_stations"
+vehicle='{"body_mass_kg":750,"pitch_inertia_kg_m2":360,"cg_to_front_axle_m":1.0,"cg_to_rear_axle_m":1.4,"front":{"suspension_stiffness_n_m":18250,"suspension_damping_n_s_m":912.5,"unsprung_mass_kg":30,"tyre_stiffness_n_m":150000,"tyre_damping_n_s_m":0},"rear":{"suspension_stiffness_n_m":18250,"suspension_damping_n_s_m":912.5,"unsprung_mass_kg":30,"tyre_stiffness_n_m":150000}}'
+printf '{"vehicle":%s}' "$vehicle" >"$c/json_body/modes"
+printf '{}' >"$c/json_body/empty"
+printf '{"vehicle":%s,"speeds_kmh":[25.6,80],"frequency":{"min_hz":0.1,"max_hz":40,"points":100,"scale":"linear"},"road":{"iso_class":"C"}}' "$vehicle" >"$c/json_body/response_class"
+printf '{"speeds_kmh":[50],"road":{"gd_n0_m3":1e-4,"waviness":2.5}}' >"$c/json_body/response_model"
+
+# multipart: <query byte><framing byte><multipart body, boundary FUZZ>
+part() { # name, query byte (octal), framing byte (octal), profile file, options JSON or ''
+    {
+        printf "\\$2\\$3"
+        printf -- '--FUZZ\r\nContent-Disposition: form-data; name="profile"; filename="p.txt"\r\nContent-Type: text/plain\r\n\r\n'
+        cat "$4"
+        printf '\r\n'
+        if [ -n "$5" ]; then
+            printf -- '--FUZZ\r\nContent-Disposition: form-data; name="options"\r\nContent-Type: application/json\r\n\r\n%s\r\n' "$5"
+        fi
+        printf -- '--FUZZ--\r\n'
+    } >"$c/multipart/$1"
+}
+part sorel1 000 000 "$tmp/sorel1" ''
+part sorel2_framed 000 023 "$tmp/sorel2" ''
+part onecol 001 000 "$tmp/onecol" ''
+part bump_options 002 005 "$tmp/bump" '{"speeds_kmh":[25.6],"iri":{"segment_length_m":10}}'
+part classc 000 000 "$tmp/classc" '{"frequency":{"min_hz":1,"max_hz":20,"points":20,"scale":"log"}}'
+echo "seeds: $(ls "$c/text_reader" | wc -l) text_reader, $(ls "$c/json_body" | wc -l) json_body, $(ls "$c/multipart" | wc -l) multipart"
