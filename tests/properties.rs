@@ -1,0 +1,869 @@
+//! Properties of the request path, with proptest, and the regression tests of what the fuzz
+//! targets in fuzz/ found:
+//! * the text reader never panics on arbitrary bytes, and the chunks a body arrives in never change
+//!   what it reads;
+//! * numeric tables (any delimiter, header, comments, CRLF, uniform or irregular stations) read
+//!   back exactly, and their analysis has only finite numbers;
+//! * JSON requests built from random values, extreme but finite ones included, are either refused
+//!   with an `InvalidInput` (a 4xx through the service) or answered with finite numbers only.
+//!
+//! The finiteness checks are shared with the fuzz targets (fuzz/fuzz_targets/common/mod.rs).
+//! Tests marked `#[ignore = "bug: ..."]` hold an input that fails today; each one's doc says where
+//! and how to fix it, and it loses its `ignore` when the fix lands (`cargo test --test properties
+//! -- --ignored` runs them; the one that aborts runs in a child process).
+
+#[path = "../fuzz/fuzz_targets/common/mod.rs"]
+mod common;
+
+use axum::body::Body;
+use axum::http::{header, Request, StatusCode};
+use http_body_util::BodyExt;
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+use ridespec::formats::{
+    read_text, table_to_profile, Table, TableOptions, TextReader, UploadError,
+};
+use ridespec::request::VehicleSpec;
+use ridespec::request::{run_analysis, AnalysisRequest, AnalysisSettings, ModesRequest};
+use ridespec::spectral::halfcar;
+use ridespec::spectral::synthetic::SplitMix64;
+use ridespec::spectral::{Profile, Units};
+use serde_json::{json, Value};
+use std::sync::OnceLock;
+use tower::ServiceExt;
+
+/// The sample limit the properties run under (as the service's `max_samples`).
+const MAX_SAMPLES: usize = 20_000;
+/// Most samples a resampled profile may have here (see `known bug 1`): the properties step
+/// around larger ones until `Profile::from_stations` bounds them itself.
+const MAX_RESAMPLED: f64 = 2e5;
+
+fn read_chunked(
+    text: &[u8],
+    sizes: &[usize],
+    empty_feeds: bool,
+    max_rows: usize,
+) -> Result<Table, UploadError> {
+    let mut reader = TextReader::new(max_rows);
+    let mut rest = text;
+    let mut i = 0;
+    while !rest.is_empty() {
+        let n = sizes[i % sizes.len()].clamp(1, rest.len());
+        reader.feed(&rest[..n])?;
+        if empty_feeds {
+            reader.feed(&[])?;
+        }
+        rest = &rest[n..];
+        i += 1;
+    }
+    reader.finish()
+}
+
+// ---------------------------------------------------------------- the reader on arbitrary bytes
+
+/// Bytes biased towards what a delimited profile is made of, with any byte now and then.
+fn upload_bytes() -> impl Strategy<Value = Vec<u8>> {
+    let alphabet: &[u8] = b"0123456789.-+eE,; \t\r\n#xnaifINF";
+    prop::collection::vec(
+        prop_oneof![
+            6 => prop::sample::select(alphabet),
+            1 => any::<u8>(),
+        ],
+        0..400,
+    )
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 512, ..Config::default() })]
+
+    #[test]
+    fn reader_never_panics_and_chunking_never_changes_the_result(
+        text in upload_bytes(),
+        sizes in prop::collection::vec(1usize..24, 1..8),
+        empty_feeds in any::<bool>(),
+        max_rows in 1usize..40,
+    ) {
+        let whole = read_text(&text, max_rows);
+        let chunked = read_chunked(&text, &sizes, empty_feeds, max_rows);
+        prop_assert_eq!(&whole, &chunked, "{:?}", String::from_utf8_lossy(&text));
+        let bytewise = read_chunked(&text, &[1], false, max_rows);
+        prop_assert_eq!(&whole, &bytewise);
+        if let Ok(table) = whole {
+            prop_assert!(!table.columns.is_empty());
+            let rows = table.columns[0].len();
+            prop_assert!(rows <= max_rows);
+            prop_assert!(table.columns.iter().all(|c| c.len() == rows));
+            prop_assert!(table.columns.iter().flatten().all(|v| v.is_finite()));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 512, ..Config::default() })]
+
+    /// Every number reads as `str::parse` reads it, bit for bit (the reader's own fast path for
+    /// short decimals included), or the row is refused.
+    #[test]
+    fn numbers_read_as_str_parse_reads_them(
+        tokens in prop::collection::vec(
+            "[-+]?[0-9]{0,18}(\\.[0-9]{0,18})?([eE][-+]?[0-9]{1,3})?",
+            1..40,
+        ),
+    ) {
+        let mut text = String::new();
+        for t in &tokens {
+            text.push_str(t);
+            text.push('\n');
+        }
+        let expected: Result<Vec<f64>, ()> = tokens
+            .iter()
+            .filter(|t| !t.is_empty())
+            .map(|t| t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or(()))
+            .collect();
+        match (read_text(text.as_bytes(), 100), expected) {
+            (Ok(table), Ok(values)) => {
+                prop_assert!(!table.header);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                prop_assert_eq!(bits(&table.columns[0]), bits(&values), "{:?}", tokens);
+            }
+            // A token std does not take is refused (or, first, taken as a header).
+            (Ok(table), Err(())) => prop_assert!(table.header, "{:?} read as {:?}", tokens, table),
+            (Err(_), Ok(values)) => prop_assert!(values.is_empty(), "{:?} refused", tokens),
+            (Err(_), Err(())) => {}
+        }
+    }
+}
+
+// ---------------------------------------------------------------- numeric tables
+
+/// A table as uploaded: its values, and how it is written.
+#[derive(Debug, Clone)]
+struct TableText {
+    /// Station (when more than one column) then one column per track, exactly as written.
+    columns: Vec<Vec<f64>>,
+    delimiter: &'static str,
+    header: bool,
+    crlf: bool,
+    /// A comment line before every n-th row (0: none).
+    comment_every: usize,
+    /// A blank line before every n-th row (0: none).
+    blank_every: usize,
+    trailing_comments: bool,
+    final_newline: bool,
+    exponent: bool,
+    opts: TableOptions,
+}
+
+impl TableText {
+    fn render(&self) -> Vec<u8> {
+        let eol = if self.crlf { "\r\n" } else { "\n" };
+        let mut out = String::new();
+        out.push_str(&format!("# a profile, as a profiler exports it{eol}"));
+        if self.header {
+            let names: Vec<String> = (0..self.columns.len())
+                .map(|c| match (c, self.columns.len()) {
+                    (0, 1) => "elevation".to_string(),
+                    (0, _) => "station_m".to_string(),
+                    (c, _) => format!("track{c}_z"),
+                })
+                .collect();
+            out.push_str(&names.join(self.delimiter));
+            out.push_str(eol);
+        }
+        let rows = self.columns[0].len();
+        for r in 0..rows {
+            if self.comment_every > 0 && r % self.comment_every == 0 {
+                out.push_str(&format!("  # row {r}, with, delimiters; inside{eol}"));
+            }
+            if self.blank_every > 0 && r % self.blank_every == 0 {
+                out.push_str(" \t");
+                out.push_str(eol);
+            }
+            let fields: Vec<String> = self
+                .columns
+                .iter()
+                .map(|c| {
+                    if self.exponent {
+                        format!("{:e}", c[r])
+                    } else {
+                        format!("{}", c[r])
+                    }
+                })
+                .collect();
+            out.push_str(&fields.join(self.delimiter));
+            if self.trailing_comments && r % 3 == 1 {
+                out.push_str(" # note");
+            }
+            if r + 1 < rows || self.final_newline {
+                out.push_str(eol);
+            }
+        }
+        out.into_bytes()
+    }
+}
+
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (lo.ln()..hi.ln()).prop_map(f64::exp)
+}
+
+prop_compose! {
+    fn table_text()(
+        tracks in 0usize..4,
+        rows in 64usize..320,
+        dx in log_uniform(0.01, 2.0),
+        start in -1e4..1e4f64,
+        irregular in any::<bool>(),
+        spacing_factor in prop::option::of(0.7..1.6f64),
+        amplitude in log_uniform(1e-5, 10.0),
+        offset in -1e3..1e3f64,
+        seed in any::<u64>(),
+        delimiter in prop::sample::select(vec![",", ";", "\t", " ", "   ", " \t ", ", ", " ; "]),
+        header in any::<bool>(),
+        crlf in any::<bool>(),
+        comment_every in prop::sample::select(vec![0usize, 1, 7, 50]),
+        blank_every in prop::sample::select(vec![0usize, 1, 13]),
+        trailing_comments in any::<bool>(),
+        final_newline in any::<bool>(),
+        exponent in any::<bool>(),
+        mm in any::<bool>(),
+        one_column_start in prop::option::of(-1e4..1e4f64),
+    ) -> TableText {
+        let mut rng = SplitMix64::new(seed);
+        let elevations = |rng: &mut SplitMix64| -> Vec<f64> {
+            let k = 0.05 + rng.next_f64();
+            (0..rows)
+                .map(|i| {
+                    let noise = rng.next_f64() - 0.5;
+                    offset + amplitude * ((k * i as f64).sin() + noise)
+                })
+                .collect()
+        };
+        let units = if mm { Units::Mm } else { Units::M };
+        let mut columns = Vec::new();
+        let opts = if tracks == 0 {
+            columns.push(elevations(&mut rng));
+            TableOptions {
+                spacing_m: Some(dx),
+                units,
+                start_m: one_column_start,
+            }
+        } else {
+            let mut x = start;
+            let stations: Vec<f64> = (0..rows)
+                .map(|i| {
+                    if irregular {
+                        x += dx * (0.4 + 1.2 * rng.next_f64());
+                        x
+                    } else {
+                        start + i as f64 * dx
+                    }
+                })
+                .collect();
+            columns.push(stations);
+            for _ in 0..tracks {
+                columns.push(elevations(&mut rng));
+            }
+            TableOptions {
+                spacing_m: spacing_factor.map(|f| f * dx),
+                units,
+                start_m: None,
+            }
+        };
+        TableText {
+            columns,
+            delimiter,
+            header,
+            crlf,
+            comment_every,
+            blank_every,
+            trailing_comments,
+            final_newline,
+            exponent,
+            opts,
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 96, ..Config::default() })]
+
+    #[test]
+    fn numeric_tables_read_back_exactly_and_analyse_to_finite_numbers(
+        t in table_text(),
+        sizes in prop::collection::vec(1usize..200, 1..6),
+    ) {
+        let text = t.render();
+        let table = read_text(&text, MAX_SAMPLES)
+            .map_err(|e| TestCaseError::fail(format!("{e}\n{}", String::from_utf8_lossy(&text))))?;
+        prop_assert_eq!(&table.columns, &t.columns);
+        prop_assert_eq!(table.header, t.header);
+        prop_assert_eq!(&read_chunked(&text, &sizes, false, MAX_SAMPLES), &Ok(table.clone()));
+
+        let profile = table_to_profile(table, &t.opts)
+            .map_err(|e| TestCaseError::fail(format!("table_to_profile: {e}")))?;
+        let dx = profile.spacing_m();
+        match run_analysis(&profile, &AnalysisSettings::default()) {
+            Ok(report) => {
+                if let Err(e) = common::check_report(&report) {
+                    return Err(TestCaseError::fail(format!("non-finite report: {e}")));
+                }
+                prop_assert_eq!(report.profile.samples, profile.samples());
+                prop_assert_eq!(report.profile.tracks, t.columns.len().max(2) - 1);
+            }
+            // Refusals are fine where the analysis cannot run: a Welch estimate needs 64
+            // samples, the IRI's 250 mm base more than its own span.
+            Err(e) => prop_assert!(
+                profile.samples() < 128 || dx < 0.02,
+                "a profile of {} samples at {dx} m refused: {e}",
+                profile.samples()
+            ),
+        }
+    }
+}
+
+// ---------------------------------------------------------------- JSON requests, extreme values
+
+/// Finite values, with the extremes a client may send.
+fn wild() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => -10.0..10.0f64,
+        2 => prop::sample::select(vec![
+            0.0, -0.0, 1e300, -1e300, 1e-300, -1e-300, 5e-324, f64::MAX, f64::MIN,
+            f64::MIN_POSITIVE, 1e9, 1e10, -1e10, 1e-3, 1e-4, 1e-5, 100.0, 101.0, 0.25, 500.0,
+            501.0, 1.0, 0.999, 1e4, 1e5,
+        ]),
+        1 => any::<f64>().prop_filter("finite", |x| x.is_finite()),
+        1 => (-320.0..308.0f64, any::<bool>())
+            .prop_map(|(e, neg)| if neg { -(10f64.powf(e)) } else { 10f64.powf(e) }),
+    ]
+}
+
+fn opt<T: std::fmt::Debug + Clone>(
+    s: impl Strategy<Value = T>,
+) -> impl Strategy<Value = Option<T>> {
+    prop::option::weighted(0.4, s)
+}
+
+fn elevations() -> impl Strategy<Value = Vec<f64>> {
+    prop_oneof![
+        4 => prop::collection::vec(-0.05..0.05f64, 60..200),
+        1 => prop::collection::vec(prop_oneof![20 => -0.05..0.05f64, 1 => wild()], 0..200),
+    ]
+}
+
+prop_compose! {
+    /// Stations for `n` samples: uniform from any start at any spacing, or irregular.
+    fn stations(n: usize)(
+        start in prop_oneof![3 => -100.0..100.0f64, 1 => wild()],
+        dx in prop_oneof![3 => log_uniform(0.01, 1.0), 1 => wild()],
+        irregular in any::<bool>(),
+        seed in any::<u64>(),
+    ) -> Vec<f64> {
+        let mut rng = SplitMix64::new(seed);
+        let mut x = start;
+        (0..n)
+            .map(|i| {
+                if irregular {
+                    x += dx * (0.4 + 1.2 * rng.next_f64());
+                    x
+                } else {
+                    start + i as f64 * dx
+                }
+            })
+            .collect()
+    }
+}
+
+fn profile_json() -> impl Strategy<Value = Value> {
+    (
+        elevations(),
+        1usize..4,
+        any::<bool>(),
+        prop::option::weighted(0.85, prop_oneof![3 => log_uniform(0.01, 1.0), 1 => wild()]),
+        any::<bool>(),
+        prop::sample::select(vec!["m", "mm"]),
+        opt(wild()),
+    )
+        .prop_flat_map(
+            |(z, tracks, as_tracks, spacing, at_stations, units, start)| {
+                let n = z.len();
+                (
+                    Just((z, tracks, as_tracks, spacing, units, start)),
+                    if at_stations {
+                        stations(n).prop_map(Some).boxed()
+                    } else {
+                        Just(None).boxed()
+                    },
+                )
+            },
+        )
+        .prop_map(
+            |((z, tracks, as_tracks, spacing, units, start), stations)| {
+                let mut p = serde_json::Map::new();
+                if as_tracks {
+                    let t: Vec<Vec<f64>> = (0..tracks)
+                        .map(|k| z.iter().map(|v| v * (1.0 + k as f64 * 0.1)).collect())
+                        .collect();
+                    p.insert("tracks".into(), json!(t));
+                } else {
+                    p.insert("elevations".into(), json!(z));
+                }
+                if let Some(dx) = spacing {
+                    p.insert("spacing_m".into(), json!(dx));
+                }
+                p.insert("units".into(), json!(units));
+                match stations {
+                    Some(s) => {
+                        p.insert("stations_m".into(), json!(s));
+                    }
+                    None => {
+                        if let Some(s) = start {
+                            p.insert("start_m".into(), json!(s));
+                        }
+                    }
+                }
+                Value::Object(p)
+            },
+        )
+}
+
+fn axle_json() -> impl Strategy<Value = Value> {
+    let near = |v: f64| prop_oneof![19 => (0.5 * v)..(2.0 * v), 1 => wild()];
+    (
+        near(18_250.0),
+        near(912.5),
+        near(30.0),
+        near(150_000.0),
+        prop::option::weighted(0.2, wild()),
+    )
+        .prop_map(|(ks, cs, mu, kt, ct)| {
+            let mut a = json!({
+                "suspension_stiffness_n_m": ks,
+                "suspension_damping_n_s_m": cs,
+                "unsprung_mass_kg": mu,
+                "tyre_stiffness_n_m": kt,
+            });
+            if let Some(ct) = ct {
+                a["tyre_damping_n_s_m"] = json!(ct);
+            }
+            a
+        })
+}
+
+fn vehicle_json() -> impl Strategy<Value = Value> {
+    let near = |v: f64| prop_oneof![19 => (0.5 * v)..(2.0 * v), 1 => wild()];
+    prop_oneof![
+        1 => Just(json!({"preset": "barbosa-2011"})),
+        1 => Just(json!({"preset": "no-such-car"})),
+        4 => (near(750.0), near(360.0), near(1.0), near(1.4), axle_json(), axle_json()).prop_map(
+            |(mb, j, a, b, front, rear)| json!({
+                "body_mass_kg": mb,
+                "pitch_inertia_kg_m2": j,
+                "cg_to_front_axle_m": a,
+                "cg_to_rear_axle_m": b,
+                "front": front,
+                "rear": rear,
+            })
+        ),
+    ]
+}
+
+fn frequency_json() -> impl Strategy<Value = Value> {
+    (
+        opt(prop_oneof![2 => log_uniform(0.01, 5.0), 1 => wild()]),
+        opt(prop_oneof![2 => log_uniform(5.0, 100.0), 1 => wild()]),
+        opt(prop_oneof![
+            4 => 2usize..64,
+            1 => prop::sample::select(vec![0usize, 1, 10_000, 10_001, usize::MAX]),
+        ]),
+        opt(prop::sample::select(vec!["linear", "log"])),
+    )
+        .prop_map(|(lo, hi, points, scale)| {
+            let mut f = serde_json::Map::new();
+            if let Some(v) = lo {
+                f.insert("min_hz".into(), json!(v));
+            }
+            if let Some(v) = hi {
+                f.insert("max_hz".into(), json!(v));
+            }
+            if let Some(v) = points {
+                f.insert("points".into(), json!(v));
+            }
+            if let Some(v) = scale {
+                f.insert("scale".into(), json!(v));
+            }
+            Value::Object(f)
+        })
+}
+
+fn speeds_json() -> impl Strategy<Value = Vec<f64>> {
+    prop_oneof![
+        4 => prop::collection::vec(1.0..200.0f64, 1..4),
+        1 => prop::collection::vec(wild(), 0..20),
+    ]
+}
+
+/// `{"segment_length_m": ...}` around `typical` metres, or wild.
+fn segment_json(typical: f64) -> impl Strategy<Value = Value> {
+    prop_oneof![3 => log_uniform(0.1 * typical, 10.0 * typical), 1 => wild()]
+        .prop_map(|l| json!({ "segment_length_m": l }))
+}
+
+prop_compose! {
+    fn analysis_json()(
+        profile in profile_json(),
+        vehicle in opt(vehicle_json()),
+        speeds in opt(speeds_json()),
+        iri in opt(segment_json(30.0)),
+        psd in opt(segment_json(2.0)),
+        frequency in opt(frequency_json()),
+    ) -> Value {
+        let mut body = json!({ "profile": profile });
+        for (key, v) in [
+            ("vehicle", vehicle),
+            ("speeds_kmh", speeds.map(|s| json!(s))),
+            ("iri", iri),
+            ("psd", psd),
+            ("frequency", frequency),
+        ] {
+            if let Some(v) = v {
+                body[key] = v;
+            }
+        }
+        body
+    }
+}
+
+/// The samples `Profile::from_stations` would resample `profile` to, where it has stations.
+fn resampled(profile: &Value) -> f64 {
+    let Some(stations) = profile["stations_m"].as_array() else {
+        return 0.0;
+    };
+    let stations: Vec<f64> = stations.iter().filter_map(Value::as_f64).collect();
+    common::resampled_samples(&stations, profile["spacing_m"].as_f64())
+}
+
+/// An analysis request as `POST /v1/analyses` takes it: refused with an `InvalidInput` (or by
+/// serde), or answered with finite numbers only.
+fn analyse_json(body: &[u8]) -> Result<(), TestCaseError> {
+    let Ok(request) = serde_json::from_slice::<AnalysisRequest>(body) else {
+        return Ok(()); // a 400 or a 422 from serde
+    };
+    if request.profile.samples() > MAX_SAMPLES {
+        return Ok(()); // a 413
+    }
+    let (profile, settings) = request.split();
+    let Ok(profile) = profile.into_profile() else {
+        return Ok(()); // a 422
+    };
+    if profile.samples() > MAX_SAMPLES {
+        return Ok(());
+    }
+    if let Ok(report) = run_analysis(&profile, &settings) {
+        if let Err(e) = common::check_report(&report) {
+            return Err(TestCaseError::fail(format!("non-finite report: {e}")));
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 320, ..Config::default() })]
+
+    #[test]
+    fn json_analysis_requests_are_refused_or_finite(body in analysis_json()) {
+        // Known bug 1 (see `irregular_stations_cannot_ask_for_unbounded_samples`): stepped round.
+        prop_assume!(resampled(&body["profile"]) <= MAX_RESAMPLED);
+        analyse_json(&serde_json::to_vec(&body).unwrap())?;
+    }
+
+    #[test]
+    fn json_vehicle_requests_are_refused_or_finite(
+        vehicle in opt(vehicle_json()),
+        speeds in speeds_json(),
+        frequency in opt(frequency_json()),
+        road in opt(prop_oneof![
+            Just(json!({"iso_class": "C"})),
+            Just(json!({"iso_class": "h"})),
+            Just(json!({"iso_class": "Z"})),
+            (wild(), opt(wild())).prop_map(|(g, w)| match w {
+                Some(w) => json!({"gd_n0_m3": g, "waviness": w}),
+                None => json!({"gd_n0_m3": g}),
+            }),
+            (log_uniform(1e-8, 1e-2), 0.5..4.0f64)
+                .prop_map(|(g, w)| json!({"gd_n0_m3": g, "waviness": w})),
+        ]),
+    ) {
+        let mut body = json!({ "speeds_kmh": speeds });
+        if let Some(v) = vehicle {
+            body["vehicle"] = v;
+        }
+        if let Some(f) = frequency {
+            body["frequency"] = f;
+        }
+        if let Some(r) = road {
+            body["road"] = r;
+        }
+        let bytes = serde_json::to_vec(&body).unwrap();
+
+        // POST /v1/vehicle/modes
+        if let Ok(request) = serde_json::from_slice::<ModesRequest>(
+            &serde_json::to_vec(&json!({ "vehicle": body.get("vehicle") })).unwrap(),
+        ) {
+            if let Ok(vehicle) = VehicleSpec::resolve(request.vehicle.as_ref()) {
+                if let Ok(modes) = halfcar::modes(&vehicle) {
+                    if let Err(e) = common::check_modes(&modes) {
+                        return Err(TestCaseError::fail(format!("{vehicle:?}: {e}")));
+                    }
+                }
+            }
+        }
+
+        // POST /v1/vehicle/response, through the router (the handler's own resolve and limits).
+        let (status, json) = post_json("/v1/vehicle/response", bytes);
+        prop_assert!(!status.is_server_error(), "{}: {} for {}", status, json, body);
+        if status.is_success() {
+            if let Err(e) = common::check_json_nulls(&json["responses"], "", common::RESPONSES_NULLABLE)
+                .and_then(|()| common::check_responses_json(&json["responses"]))
+            {
+                return Err(TestCaseError::fail(format!("{body}: {e}")));
+            }
+        } else {
+            prop_assert_eq!(json["status"].as_u64(), Some(u64::from(status.as_u16())));
+        }
+    }
+}
+
+/// The service in process, made once, and a runtime to drive it.
+fn service() -> &'static (tokio::runtime::Runtime, axum::Router) {
+    static SERVICE: OnceLock<(tokio::runtime::Runtime, axum::Router)> = OnceLock::new();
+    SERVICE.get_or_init(|| {
+        let runtime = tokio::runtime::Builder::new_current_thread()
+            .enable_time()
+            .build()
+            .unwrap();
+        let router = ridespec::http::app(&ridespec::http::Settings {
+            body_limit_bytes: 1 << 20,
+            max_samples: MAX_SAMPLES,
+            ..Default::default()
+        });
+        (runtime, router)
+    })
+}
+
+/// POST a JSON body; the status and the JSON answer.
+fn post_json(path: &str, body: Vec<u8>) -> (StatusCode, Value) {
+    let (status, json) = post(path, "application/json", body);
+    assert!(
+        json.is_object(),
+        "{status}: the answer is not a JSON object"
+    );
+    (status, json)
+}
+
+// ---------------------------------------------------------------- the checker itself
+
+#[test]
+fn the_checker_sees_a_nan_however_it_is_serialised() {
+    let z: Vec<f64> = (0..400).map(|i| 1e-3 * (0.1 * i as f64).sin()).collect();
+    let profile = Profile::uniform(vec![z], 0.25, 0.0, Units::M).unwrap();
+    let mut report = run_analysis(&profile, &AnalysisSettings::default()).unwrap();
+    common::check_report(&report).unwrap();
+    report.psd.gd_m3[3] = f64::NAN;
+    assert!(common::check_report(&report)
+        .unwrap_err()
+        .contains("psd.gd_m3[3]"));
+    report.psd.gd_m3[3] = 0.0;
+    // An Option<f64> that is Some(inf) is serialised as null like a None: the struct walk sees it,
+    // and so does the JSON check (a covered band with no RMS).
+    let rms = report.responses[0].vertical_acceleration_rms_m_s2;
+    report.responses[0].vertical_acceleration_rms_m_s2 = Some(f64::INFINITY);
+    assert!(common::check_report(&report).is_err());
+    let json = serde_json::to_value(&report).unwrap();
+    assert!(common::check_responses_json(&json["responses"]).is_err());
+    report.responses[0].vertical_acceleration_rms_m_s2 = rms;
+    common::check_report(&report).unwrap();
+    // A NaN in a PSD inside the covered band, where a null would otherwise be allowed.
+    let psd = report.responses[1]
+        .vertical_acceleration_psd
+        .as_mut()
+        .unwrap();
+    let inside = psd.iter().position(Option::is_some).unwrap();
+    psd[inside] = Some(f64::NAN);
+    let json = serde_json::to_value(&report).unwrap();
+    assert!(common::check_json_nulls(&json, "", common::REPORT_NULLABLE).is_ok());
+    assert!(common::check_responses_json(&json["responses"]).is_err());
+    // A null in the JSON where no field is optional.
+    let json = json!({"psd": {"gd_m3": [1.0, null]}});
+    assert!(common::check_json_nulls(&json, "", common::REPORT_NULLABLE).is_err());
+}
+
+// ---------------------------------------------------------------- regression tests
+
+/// Run `body` in a child process (this test binary, filtered to the test `name`), so that an
+/// abort — a failed allocation — fails the test rather than killing the whole run.
+fn in_child_process(name: &str, body: impl FnOnce()) {
+    const CHILD: &str = "RIDESPEC_PROPERTIES_CHILD";
+    if std::env::var_os(CHILD).is_some() {
+        body();
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([name, "--exact", "--include-ignored", "--test-threads=1"])
+        .env(CHILD, "1")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{name} in a child process: {}\n{}{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Known bug 1, found by the `text_reader` fuzz target in seconds.
+///
+/// `Profile::from_stations` resamples irregular stations (or uniform ones at a `spacing_m` that
+/// differs from theirs) to `span / dx + 1` samples with no limit, and allocates them before
+/// anything can refuse the profile. Four rows `0,0 / 1,0 / 2,0 / 3,0` sent as text/csv with
+/// `?spacing_m=1e-12` ask for 3e12 samples: the allocation fails and the process aborts (every
+/// request in flight with it). Through JSON the range checks on `spacing_m` do not help: stations
+/// `[0, 1e-4, 2e-4, 1e9]` (all within bounds) have a median spacing of 1e-4 m and resample to 1e13
+/// samples. The debug build meets `as usize + 1` overflowing first when the median is 1e-300.
+///
+/// Fix (src/spectral/profile.rs, `Profile::from_stations`): compute the count as a float and
+/// refuse it before any allocation — `let steps = (span / dx + 1e-9).floor();` then
+/// `if !(steps >= 1.0)` "is longer than the profile", and `if steps + 1.0 > max_samples as f64`
+/// an `InvalidInput` on `profile.spacing_m` ("resampling at this spacing makes N samples, at most
+/// M"), and only then `let samples = steps as usize + 1;`. `max_samples` comes in as a new
+/// parameter of `from_stations`, passed through `formats::table_to_profile` and
+/// `request::ProfileInput::into_profile` from the service's `Limits::max_samples` (and the CLI's
+/// `--max-samples`).
+#[test]
+#[ignore = "bug: Profile::from_stations allocates span/dx samples with no limit (process abort)"]
+fn irregular_stations_cannot_ask_for_unbounded_samples() {
+    in_child_process(
+        "irregular_stations_cannot_ask_for_unbounded_samples",
+        || {
+            let table = Table {
+                columns: vec![vec![0.0, 1.0, 2.0, 3.0], vec![0.0; 4]],
+                header: false,
+            };
+            let opts = TableOptions {
+                spacing_m: Some(1e-12),
+                ..TableOptions::default()
+            };
+            assert!(table_to_profile(table, &opts).is_err());
+
+            let body = br#"{"profile": {"elevations": [0, 0.001, 0.002, 0.003],
+                                    "stations_m": [0, 1e-4, 2e-4, 1e9]}}"#;
+            let request: AnalysisRequest = serde_json::from_slice(body).unwrap();
+            assert!(request.split().0.into_profile().is_err());
+        },
+    );
+}
+
+/// Known bug 1 again, where the debug build panics rather than aborting: a median station
+/// spacing of 1e-300 m makes `(span / dx + 1e-9).floor() as usize` saturate and the `+ 1` after it
+/// overflow (`attempt to add with overflow`, src/spectral/profile.rs, `Profile::from_stations`). A
+/// release build wraps to 0 samples and answers "spacing_m is longer than the profile (1 m)",
+/// which is not what is wrong. Fix: the one of `irregular_stations_cannot_ask_for_unbounded_samples`.
+#[test]
+#[ignore = "bug: Profile::from_stations overflows usize on a tiny median spacing"]
+fn a_tiny_median_spacing_is_refused_not_overflowed() {
+    let body =
+        br#"{"profile": {"elevations": [0, 0, 0, 0], "stations_m": [0, 1e-300, 2e-300, 1]}}"#;
+    let request: AnalysisRequest = serde_json::from_slice(body).unwrap();
+    let e = request.split().0.into_profile().unwrap_err();
+    assert_eq!(e.field, "profile.spacing_m");
+}
+
+/// Known bug 2: `MAX_LINE_BYTES` is enforced only on the carry between two chunks
+/// (`TextReader::check_carry`), never on a whole line: a line longer than it is taken when it sits
+/// inside one chunk, or when its newline arrives before the carry has grown past the limit, and
+/// refused otherwise. What an upload reads as depends on how the network split it.
+///
+/// Fix (src/formats/mod.rs, `TextReader::line`): right after `self.line += 1;`, refuse
+/// `text.len() > MAX_LINE_BYTES` with the error `check_carry` gives — field `line {self.line}`,
+/// value `String::from_utf8_lossy(&text[..64])`, message `is longer than {MAX_LINE_BYTES} bytes` —
+/// so that a line is refused by its length alone, however it arrived.
+#[test]
+#[ignore = "bug: TextReader checks MAX_LINE_BYTES only on the carry between chunks"]
+fn a_long_line_is_refused_whatever_the_chunking() {
+    let mut text = b"0 1\n1 2\n".to_vec();
+    text.extend(std::iter::repeat_n(
+        b' ',
+        ridespec::formats::MAX_LINE_BYTES + 10,
+    ));
+    text.extend(b"2 3\n3 4\n");
+    let whole = read_text(&text, 100);
+    let in_4k = read_chunked(&text, &[4096], false, 100);
+    let bytewise = read_chunked(&text, &[1], false, 100);
+    assert_eq!(whole, in_4k);
+    assert_eq!(whole, bytewise, "one piece and byte by byte differ");
+    assert!(
+        whole.is_err(),
+        "a line of more than MAX_LINE_BYTES is refused"
+    );
+}
+
+/// POST `body` as `content_type`; the status and the JSON answer.
+fn post(path: &str, content_type: &str, body: Vec<u8>) -> (StatusCode, Value) {
+    let (runtime, router) = service();
+    let req = Request::post(path)
+        .header(header::CONTENT_TYPE, content_type)
+        .body(Body::from(body))
+        .unwrap();
+    runtime.block_on(async {
+        let res = router.clone().oneshot(req).await.unwrap();
+        let status = res.status();
+        let bytes = res.into_body().collect().await.unwrap().to_bytes();
+        (
+            status,
+            serde_json::from_slice(&bytes).unwrap_or(Value::Null),
+        )
+    })
+}
+
+/// Known bug 1 as the `multipart` fuzz target met it (a 10 s timeout; the artifact had one
+/// station mutated from 514.7 to 514595.88): a few hundred rows at 0.25 m whose last station is
+/// far away resample to hundreds of thousands of samples, and the service analyses them although
+/// its `max_samples` is 20 000 — the limit is checked on the rows read, never on the profile
+/// analysed. Expected: 413 (too many samples) before any resampling.
+///
+/// Fix: the `max_samples` parameter of `Profile::from_stations` above, its refusal mapped to
+/// `AppError::TooManySamples` (413) in src/http/analyses.rs for all three body forms; failing
+/// that, at least `if profile.samples() > max_samples { return Err(AppError::TooManySamples {
+/// limit: max_samples }) }` in `create` once the profile is built (after the allocation, so it
+/// bounds the analysis but not the memory).
+#[test]
+#[ignore = "bug: max_samples is not applied to the resampled profile"]
+fn a_resampled_profile_is_held_to_max_samples() {
+    let mut rows: String = (0..200)
+        .map(|i| format!("{} {}\n", 0.25 * i as f64, 1e-3 * (i as f64).sin()))
+        .collect();
+    rows.push_str("100000 0\n");
+    let (status, answer) = post("/v1/analyses", "text/csv", rows.clone().into_bytes());
+    let samples = &answer["profile"]["samples"];
+    assert_eq!(
+        status,
+        StatusCode::PAYLOAD_TOO_LARGE,
+        "text/csv: {samples} samples analysed"
+    );
+
+    let body = format!(
+        "--FUZZ\r\nContent-Disposition: form-data; name=\"profile\"; filename=\"p.txt\"\r\n\
+         Content-Type: text/plain\r\n\r\n{rows}\r\n--FUZZ--\r\n"
+    );
+    let (status, problem) = post(
+        "/v1/analyses",
+        "multipart/form-data; boundary=FUZZ",
+        body.into_bytes(),
+    );
+    assert_eq!(
+        status,
+        StatusCode::PAYLOAD_TOO_LARGE,
+        "multipart: {problem}"
+    );
+}
