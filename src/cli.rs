@@ -57,6 +57,12 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
             query.settings()?,
         )
     };
+    if profile.samples() > args.max_samples {
+        return Err(UploadError::TooManySamples {
+            limit: args.max_samples,
+        }
+        .into());
+    }
     let mut settings = settings;
     if let Some(v) = &args.vehicle {
         settings.vehicle = Some(vehicle_arg(v)?);

@@ -108,7 +108,9 @@ impl ServeArgs {
             body_limit_bytes: self.body_limit_bytes,
             max_samples: self.max_samples,
             workers,
-            queue: self.queue.unwrap_or(crate::http::QUEUE_PER_WORKER * workers),
+            queue: self
+                .queue
+                .unwrap_or(crate::http::QUEUE_PER_WORKER * workers),
             request_timeout: timeout,
             cors_origins: self
                 .cors_origins

@@ -741,7 +741,6 @@ fn in_child_process(name: &str, body: impl FnOnce()) {
 /// `request::ProfileInput::into_profile` from the service's `Limits::max_samples` (and the CLI's
 /// `--max-samples`).
 #[test]
-#[ignore = "bug: Profile::from_stations allocates span/dx samples with no limit (process abort)"]
 fn irregular_stations_cannot_ask_for_unbounded_samples() {
     in_child_process(
         "irregular_stations_cannot_ask_for_unbounded_samples",
@@ -770,7 +769,6 @@ fn irregular_stations_cannot_ask_for_unbounded_samples() {
 /// release build wraps to 0 samples and answers "spacing_m is longer than the profile (1 m)",
 /// which is not what is wrong. Fix: the one of `irregular_stations_cannot_ask_for_unbounded_samples`.
 #[test]
-#[ignore = "bug: Profile::from_stations overflows usize on a tiny median spacing"]
 fn a_tiny_median_spacing_is_refused_not_overflowed() {
     let body =
         br#"{"profile": {"elevations": [0, 0, 0, 0], "stations_m": [0, 1e-300, 2e-300, 1]}}"#;
@@ -789,7 +787,6 @@ fn a_tiny_median_spacing_is_refused_not_overflowed() {
 /// value `String::from_utf8_lossy(&text[..64])`, message `is longer than {MAX_LINE_BYTES} bytes` —
 /// so that a line is refused by its length alone, however it arrived.
 #[test]
-#[ignore = "bug: TextReader checks MAX_LINE_BYTES only on the carry between chunks"]
 fn a_long_line_is_refused_whatever_the_chunking() {
     let mut text = b"0 1\n1 2\n".to_vec();
     text.extend(std::iter::repeat_n(
@@ -838,7 +835,6 @@ fn post(path: &str, content_type: &str, body: Vec<u8>) -> (StatusCode, Value) {
 /// limit: max_samples }) }` in `create` once the profile is built (after the allocation, so it
 /// bounds the analysis but not the memory).
 #[test]
-#[ignore = "bug: max_samples is not applied to the resampled profile"]
 fn a_resampled_profile_is_held_to_max_samples() {
     let mut rows: String = (0..200)
         .map(|i| format!("{} {}\n", 0.25 * i as f64, 1e-3 * (i as f64).sin()))

@@ -121,6 +121,14 @@ impl TextReader {
     /// One line: fields parsed in place, left to right, with no intermediate split.
     fn line(&mut self, text: &[u8]) -> Result<(), UploadError> {
         self.line += 1;
+        if text.len() > MAX_LINE_BYTES {
+            return Err(InvalidInput::new(
+                format!("line {}", self.line),
+                String::from_utf8_lossy(&text[..64]),
+                format!("is longer than {MAX_LINE_BYTES} bytes"),
+            )
+            .into());
+        }
         let first = text.iter().position(|b| !is_blank(*b));
         let Some(first) = first else { return Ok(()) };
         if text[first] == b'#' {

@@ -92,6 +92,10 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
         MediaType::Missing => return Err(AppError::UnsupportedMediaType("(none)".into())),
         MediaType::Other(t) => return Err(AppError::UnsupportedMediaType(t)),
     };
+    // The limit holds for the profile analysed, resampled or not, not only for the rows read.
+    if profile.samples() > max_samples {
+        return Err(AppError::TooManySamples { limit: max_samples });
+    }
     let samples = profile.samples() * profile.tracks().len();
     let body = state
         .compute

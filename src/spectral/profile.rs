@@ -5,6 +5,8 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use utoipa::ToSchema;
 
+/// Most samples a resampling may make (per track); the service's own sample limit applies after.
+pub const MAX_RESAMPLED_SAMPLES: usize = 20_000_000;
 /// Relative tolerance within which station spacings count as uniform.
 pub const UNIFORM_TOLERANCE: f64 = 1e-6;
 
@@ -135,14 +137,27 @@ impl Profile {
             Some(dx) => dx,
             None => median_spacing(stations),
         };
-        let samples = (span / dx + 1e-9).floor() as usize + 1;
-        if samples < 2 {
+        // Counted as a float and refused before any allocation: a tiny (median) spacing must not
+        // ask for more samples than memory holds, nor overflow the count.
+        let steps = (span / dx + 1e-9).floor();
+        if steps.is_nan() || steps < 1.0 {
             return Err(InvalidInput::new(
                 "profile.spacing_m",
                 dx,
                 format!("is longer than the profile ({span} m)"),
             ));
         }
+        if steps + 1.0 > MAX_RESAMPLED_SAMPLES as f64 {
+            return Err(InvalidInput::new(
+                "profile.spacing_m",
+                dx,
+                format!(
+                    "resampling {span} m at this spacing makes {:.3e} samples, at most {MAX_RESAMPLED_SAMPLES}",
+                    steps + 1.0
+                ),
+            ));
+        }
+        let samples = steps as usize + 1;
         let resampled: Vec<Vec<f64>> = tracks
             .iter()
             .map(|z| resample_linear(stations, z, start, dx, samples))
