@@ -703,12 +703,29 @@ fn the_checker_sees_a_nan_however_it_is_serialised() {
 /// Run `body` in a child process (this test binary, filtered to the test `name`), so that an
 /// abort — a failed allocation — fails the test rather than killing the whole run.
 fn in_child_process(name: &str, body: impl FnOnce()) {
+    in_child_process_with_memory(name, None, body)
+}
+
+/// [`in_child_process`], the child's address space limited to `limit_kib` (`ulimit -v`) when
+/// given, so that an allocation beyond it fails at once instead of taking the machine's memory.
+fn in_child_process_with_memory(name: &str, limit_kib: Option<u64>, body: impl FnOnce()) {
     const CHILD: &str = "RIDESPEC_PROPERTIES_CHILD";
     if std::env::var_os(CHILD).is_some() {
         body();
         return;
     }
-    let out = std::process::Command::new(std::env::current_exe().unwrap())
+    let exe = std::env::current_exe().unwrap();
+    let mut command = match limit_kib {
+        None => std::process::Command::new(&exe),
+        Some(kib) => {
+            let mut sh = std::process::Command::new("sh");
+            sh.arg("-c")
+                .arg(format!("ulimit -v {kib} && exec \"$0\" \"$@\""))
+                .arg(&exe);
+            sh
+        }
+    };
+    let out = command
         .args([name, "--exact", "--include-ignored", "--test-threads=1"])
         .env(CHILD, "1")
         .output()
@@ -861,5 +878,42 @@ fn a_resampled_profile_is_held_to_max_samples() {
         status,
         StatusCode::PAYLOAD_TOO_LARGE,
         "multipart: {problem}"
+    );
+}
+
+/// Known bug 1, what its fix (f62ce5c) left: `Profile::from_stations` now refuses more than
+/// `MAX_RESAMPLED_SAMPLES` (20 M) samples *per track* before allocating, and the handler refuses
+/// more than `max_samples` after. Between the two, a 140-byte upload of four rows and sixteen
+/// columns (a station and fifteen tracks) whose last station is 19 999 m away, at a median spacing
+/// of 1 mm, is resampled to 15 tracks x 20 M samples: 2.4 GB allocated and seconds of work,
+/// whatever `max_samples` says, before the 413. (The `text_reader` target with its gates off
+/// meets it as an out-of-memory: 2 164 MB.) Here the service's `max_samples` is 20 000 and the
+/// child process has 1 GB of address space: the answer must be a 413 without the allocation.
+///
+/// Fix (src/spectral/profile.rs, `Profile::from_stations`): bound what is allocated, not samples
+/// per track — give `from_stations` the caller's limit (a `max_samples: usize` parameter, passed
+/// by `formats::table_to_profile` and `request::ProfileInput::into_profile` from
+/// `Limits::max_samples` in src/http/analyses.rs and from `--max-samples` in src/cli.rs) and refuse
+/// `steps + 1.0 > max_samples as f64` with the 413 the handler gives; at the least, refuse
+/// `(steps + 1.0) * tracks.len() as f64 > MAX_RESAMPLED_SAMPLES as f64`.
+#[test]
+#[ignore = "bug: resampling may still allocate 15 tracks x 20 M samples before max_samples is applied"]
+fn resampling_allocates_no_more_than_max_samples_allows() {
+    in_child_process_with_memory(
+        "resampling_allocates_no_more_than_max_samples_allows",
+        Some(1 << 20),
+        || {
+            let rows: String = ["0", "0.001", "0.002", "19999"]
+                .iter()
+                .map(|x| format!("{x}{}\n", " 0".repeat(15)))
+                .collect();
+            let (status, answer) = post("/v1/analyses", "text/csv", rows.into_bytes());
+            assert_eq!(
+                status,
+                StatusCode::PAYLOAD_TOO_LARGE,
+                "{}",
+                answer["detail"]
+            );
+        },
     );
 }

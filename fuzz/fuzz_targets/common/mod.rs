@@ -260,9 +260,11 @@ pub fn gates_on() -> bool {
     *ON.get_or_init(|| std::env::var_os("RIDESPEC_FUZZ_NO_GATES").is_none())
 }
 
-/// Known bug 1: `Profile::from_stations` resamples to span / dx + 1 samples with no limit, so a
-/// few irregular stations far apart (or a tiny `spacing_m`) allocate gigabytes. The samples the
-/// resampling would make, as `from_stations` computes them (for strictly increasing stations).
+/// Known bug 1: `Profile::from_stations` resamples to span / dx + 1 samples per track, bounded
+/// (since f62ce5c) at 20 M per track but not by the caller's `max_samples` nor by the number of
+/// tracks, so a few irregular stations far apart (or a tiny `spacing_m`) still allocate
+/// gigabytes. The samples the resampling would make, as `from_stations` computes them (for
+/// strictly increasing stations).
 pub fn resampled_samples(stations: &[f64], spacing_m: Option<f64>) -> f64 {
     if stations.len() < 2 {
         return 0.0;
