@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use utoipa::ToSchema;
 
-/// Most samples a resampling may make (per track); the service's own sample limit applies after.
+/// Most samples a resampling may make, all tracks together; the service's own limit applies after.
 pub const MAX_RESAMPLED_SAMPLES: usize = 20_000_000;
 /// Relative tolerance within which station spacings count as uniform.
 pub const UNIFORM_TOLERANCE: f64 = 1e-6;
@@ -147,13 +147,13 @@ impl Profile {
                 format!("is longer than the profile ({span} m)"),
             ));
         }
-        if steps + 1.0 > MAX_RESAMPLED_SAMPLES as f64 {
+        if (steps + 1.0) * tracks.len() as f64 > MAX_RESAMPLED_SAMPLES as f64 {
             return Err(InvalidInput::new(
                 "profile.spacing_m",
                 dx,
                 format!(
-                    "resampling {span} m at this spacing makes {:.3e} samples, at most {MAX_RESAMPLED_SAMPLES}",
-                    steps + 1.0
+                    "resampling {span} m at this spacing makes {:.3e} samples in all tracks, at most {MAX_RESAMPLED_SAMPLES}",
+                    (steps + 1.0) * tracks.len() as f64
                 ),
             ));
         }
