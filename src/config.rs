@@ -1,7 +1,7 @@
 //! Command line and environment: every flag of `serve` is also a `RIDESPEC_*` variable.
 
-use crate::http::server::DEFAULT_HEADER_READ_TIMEOUT;
-use crate::http::{Settings, DEFAULT_BODY_LIMIT_BYTES, DEFAULT_MAX_SAMPLES};
+use crate::http::server::{DEFAULT_HEADER_READ_TIMEOUT, DEFAULT_MAX_CONNECTIONS};
+use crate::http::{Protected, Settings, DEFAULT_BODY_LIMIT_BYTES, DEFAULT_MAX_SAMPLES};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -35,6 +35,14 @@ pub enum Command {
 pub enum LogFormat {
     Text,
     Json,
+}
+
+/// Groups of operations endpoints that `--protect-operations` can put behind the tokens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Operations {
+    Health,
+    Metrics,
+    Docs,
 }
 
 #[derive(Debug, Clone, Args)]
@@ -72,6 +80,18 @@ pub struct ServeArgs {
         hide_env_values = true
     )]
     pub api_tokens: Vec<String>,
+    /// Operations endpoints that need a token too, comma-separated: `health` (/healthz, /readyz),
+    /// `metrics` (/metrics), `docs` (/docs, /openapi.json). None by default; needs --api-tokens.
+    #[arg(
+        long,
+        env = "RIDESPEC_PROTECT_OPERATIONS",
+        value_enum,
+        value_delimiter = ','
+    )]
+    pub protect_operations: Vec<Operations>,
+    /// Most connections open at once; past it new connections wait in the listen backlog.
+    #[arg(long, env = "RIDESPEC_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS)]
+    pub max_connections: usize,
     /// Seconds /readyz reports draining before the listener closes on SIGTERM.
     #[arg(long, env = "RIDESPEC_DRAIN_DELAY_S", default_value_t = 0.0)]
     pub drain_delay_s: f64,
@@ -104,6 +124,19 @@ impl ServeArgs {
         if header_timeout.is_zero() {
             return Err("--header-timeout-s must be greater than zero".into());
         }
+        let api_tokens: Vec<String> = self
+            .api_tokens
+            .iter()
+            .map(|t| t.trim().to_string())
+            .filter(|t| !t.is_empty())
+            .collect();
+        if !self.protect_operations.is_empty() && api_tokens.is_empty() {
+            return Err("--protect-operations needs --api-tokens (RIDESPEC_API_TOKENS)".into());
+        }
+        if self.max_connections == 0 {
+            return Err("--max-connections must be at least 1".into());
+        }
+        let protects = |o| self.protect_operations.contains(&o);
         Ok(Settings {
             body_limit_bytes: self.body_limit_bytes,
             max_samples: self.max_samples,
@@ -118,12 +151,13 @@ impl ServeArgs {
                 .map(|o| o.trim().to_string())
                 .filter(|o| !o.is_empty())
                 .collect(),
-            api_tokens: self
-                .api_tokens
-                .iter()
-                .map(|t| t.trim().to_string())
-                .filter(|t| !t.is_empty())
-                .collect(),
+            api_tokens,
+            protected: Protected {
+                health: protects(Operations::Health),
+                metrics: protects(Operations::Metrics),
+                docs: protects(Operations::Docs),
+            },
+            max_connections: self.max_connections,
             drain_delay: seconds("--drain-delay-s", self.drain_delay_s)?,
             header_read_timeout: header_timeout,
         })
@@ -200,5 +234,34 @@ mod tests {
                 "accepted {bad}"
             );
         }
+    }
+
+    #[test]
+    fn operations_are_open_unless_protected_and_protecting_needs_tokens() {
+        assert_eq!(settings(&[]).unwrap().protected, Protected::default());
+        let s = settings(&["--api-tokens", "t", "--protect-operations", "metrics,docs"]).unwrap();
+        assert_eq!(
+            s.protected,
+            Protected {
+                health: false,
+                metrics: true,
+                docs: true
+            }
+        );
+        let e = settings(&["--protect-operations", "health"]).unwrap_err();
+        assert!(e.contains("--api-tokens"), "{e}");
+        assert!(settings(&["--api-tokens", "t", "--protect-operations", "status"]).is_err());
+    }
+
+    #[test]
+    fn the_connection_limit_defaults_to_1024_and_is_at_least_one() {
+        assert_eq!(settings(&[]).unwrap().max_connections, 1024);
+        assert_eq!(
+            settings(&["--max-connections", "8"])
+                .unwrap()
+                .max_connections,
+            8
+        );
+        assert!(settings(&["--max-connections", "0"]).is_err());
     }
 }

@@ -56,6 +56,12 @@ pub struct Settings {
     pub cors_origins: Vec<String>,
     /// Bearer tokens accepted for `/v1/*`; none (the default) needs no token.
     pub api_tokens: Vec<String>,
+    /// Operations endpoints that need a token too (none by default: probes and scrapers that
+    /// cannot send one keep working). Only meaningful with `api_tokens`.
+    pub protected: Protected,
+    /// Most connections open at once; past it the listener waits (the kernel's backlog holds
+    /// new connections) until one closes. Bounds per-connection memory whatever clients do.
+    pub max_connections: usize,
     /// Time `/readyz` reports draining before the listener closes, so load balancers see it.
     pub drain_delay: Duration,
     /// Time a client has to send its request line and headers (also the idle keep-alive limit).
@@ -75,8 +81,35 @@ impl Default for Settings {
             request_timeout: DEFAULT_TIMEOUT,
             cors_origins: Vec::new(),
             api_tokens: Vec::new(),
+            protected: Protected::default(),
+            max_connections: server::DEFAULT_MAX_CONNECTIONS,
             drain_delay: Duration::ZERO,
             header_read_timeout: server::DEFAULT_HEADER_READ_TIMEOUT,
+        }
+    }
+}
+
+/// Which operations endpoints require a bearer token (when tokens are configured). `/v1/*`
+/// always does.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Protected {
+    /// `/healthz` and `/readyz`.
+    pub health: bool,
+    /// `/metrics`.
+    pub metrics: bool,
+    /// `/docs` and `/openapi.json`.
+    pub docs: bool,
+}
+
+impl Protected {
+    /// Whether a request for `path` must present a token.
+    fn covers(&self, path: &str) -> bool {
+        match path {
+            p if p.starts_with("/v1/") => true,
+            "/healthz" | "/readyz" => self.health,
+            "/metrics" => self.metrics,
+            "/openapi.json" => self.docs,
+            p => self.docs && (p == "/docs" || p.starts_with("/docs/")),
         }
     }
 }
@@ -98,6 +131,7 @@ pub struct AppState {
     pub metrics: PrometheusHandle,
     pub request_timeout: Duration,
     pub api_tokens: Arc<Vec<String>>,
+    pub protected: Protected,
 }
 
 impl AppState {
@@ -112,6 +146,7 @@ impl AppState {
             metrics: metrics_handle(),
             request_timeout: s.request_timeout,
             api_tokens: Arc::new(s.api_tokens.clone()),
+            protected: s.protected,
         }
     }
 }
@@ -250,9 +285,10 @@ async fn timeout(State(state): State<AppState>, req: Request, next: Next) -> Res
     }
 }
 
-/// Bearer tokens for `/v1/*` when any are configured, compared in constant time.
+/// Bearer tokens, when any are configured, for `/v1/*` and the operations endpoints chosen by
+/// [`Protected`]; compared in constant time.
 async fn authorize(State(state): State<AppState>, req: Request, next: Next) -> Response {
-    if state.api_tokens.is_empty() || !req.uri().path().starts_with("/v1/") {
+    if state.api_tokens.is_empty() || !state.protected.covers(req.uri().path()) {
         return next.run(req).await;
     }
     let presented = req

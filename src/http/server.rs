@@ -30,11 +30,16 @@ use std::sync::{Arc, Mutex};
 use std::task::{Context, Poll};
 use std::time::Duration;
 use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 use tokio::task::JoinSet;
 use tower::ServiceExt;
 
 /// Default time a client has to send its request line and headers.
 pub const DEFAULT_HEADER_READ_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// Default most connections open at once. With [`READ_BUFFER_BYTES`] each, what open connections
+/// can hold is bounded by 64 MiB whatever clients do, on top of what admitted requests use.
+pub const DEFAULT_MAX_CONNECTIONS: usize = 1024;
 
 /// A connection's read buffer at most (hyper's default is ~400 KiB): what every open connection may
 /// hold whatever the admission limit, so it bounds memory under many connections. Request heads
@@ -62,6 +67,7 @@ pub async fn serve(
         http: http_builder(settings),
         graceful: GracefulShutdown::new(),
         connections: JoinSet::new(),
+        slots: Arc::new(Semaphore::new(settings.max_connections.max(1))),
     };
 
     server.accept_until(&listener, shutdown).await;
@@ -114,17 +120,28 @@ struct Server {
     http: http1::Builder,
     graceful: GracefulShutdown,
     connections: JoinSet<()>,
+    /// One permit per open connection ([`Settings::max_connections`]).
+    slots: Arc<Semaphore>,
 }
 
 impl Server {
-    /// Accept and serve connections until `until` resolves.
+    /// Accept and serve connections until `until` resolves. At the connection limit it stops
+    /// accepting until a connection closes: new clients wait in the kernel's backlog (and time
+    /// out there if it lasts) rather than each costing a buffer here.
     async fn accept_until(&mut self, listener: &TcpListener, until: impl Future<Output = ()>) {
         let mut until = std::pin::pin!(until);
+        let mut slot: Option<OwnedSemaphorePermit> = None;
         loop {
             tokio::select! {
                 () = &mut until => return,
-                accepted = listener.accept() => match accepted {
-                    Ok((tcp, _peer)) => self.spawn(tcp),
+                permit = self.slots.clone().acquire_owned(), if slot.is_none() => {
+                    slot = permit.ok();
+                }
+                accepted = listener.accept(), if slot.is_some() => match accepted {
+                    Ok((tcp, _peer)) => {
+                        let permit = slot.take().expect("a slot is held while accepting");
+                        self.spawn(tcp, permit);
+                    }
                     Err(e) => accept_error(e).await,
                 },
                 // Reap finished connections so the set holds only live ones.
@@ -133,7 +150,7 @@ impl Server {
         }
     }
 
-    fn spawn(&mut self, tcp: TcpStream) {
+    fn spawn(&mut self, tcp: TcpStream, permit: OwnedSemaphorePermit) {
         // Answers are written whole; do not hold their last segment back.
         let _ = tcp.set_nodelay(true);
         let service = Lingering {
@@ -142,10 +159,14 @@ impl Server {
         let conn = self.http.serve_connection(TokioIo::new(tcp), service);
         let conn = self.graceful.watch(conn);
         self.connections.spawn(async move {
+            let open = metrics::gauge!("ridespec_http_connections_open");
+            open.increment(1.0);
             if let Err(e) = conn.await {
                 // Header timeouts, resets, clients that leave mid-request: theirs, not ours.
                 tracing::debug!(error = %e, "connection ended with an error");
             }
+            open.decrement(1.0);
+            drop(permit);
         });
     }
 }

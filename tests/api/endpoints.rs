@@ -1,7 +1,7 @@
 use crate::helpers::*;
 use axum::body::Body;
 use axum::http::{header, Request};
-use ridespec::http::Settings;
+use ridespec::http::{Protected, Settings};
 use serde_json::json;
 
 #[tokio::test]
@@ -205,9 +205,54 @@ async fn bearer_tokens_guard_v1_when_configured() {
         )
         .await;
     assert_eq!(r.status, 200);
-    // Health and metrics stay open for probes.
-    assert_eq!(app.get("/healthz").await.status, 200);
-    assert_eq!(app.get("/metrics").await.status, 200);
+    // Health, metrics and docs stay open for probes and scrapers unless protected.
+    for path in ["/healthz", "/readyz", "/metrics", "/openapi.json", "/docs/"] {
+        assert_eq!(app.get(path).await.status, 200, "{path}");
+    }
+}
+
+#[tokio::test]
+async fn protected_operations_need_a_token_and_the_rest_stay_open() {
+    let app = spawn_app_with(Settings {
+        api_tokens: vec!["s3cret".into()],
+        protected: Protected {
+            health: false,
+            metrics: true,
+            docs: true,
+        },
+        ..Settings::default()
+    });
+    let with_token = |path: &str| {
+        Request::get(path)
+            .header(header::AUTHORIZATION, "Bearer s3cret")
+            .body(Body::empty())
+            .unwrap()
+    };
+    for path in ["/metrics", "/openapi.json", "/docs/"] {
+        let r = app.get(path).await;
+        assert_eq!(
+            r.headers.get(header::WWW_AUTHENTICATE).unwrap(),
+            "Bearer",
+            "{path}"
+        );
+        r.problem(401);
+        assert_eq!(app.send(with_token(path)).await.status, 200, "{path}");
+    }
+    for path in ["/healthz", "/readyz"] {
+        assert_eq!(app.get(path).await.status, 200, "{path}");
+    }
+    let health = spawn_app_with(Settings {
+        api_tokens: vec!["s3cret".into()],
+        protected: Protected {
+            health: true,
+            ..Protected::default()
+        },
+        ..Settings::default()
+    });
+    health.get("/healthz").await.problem(401);
+    health.get("/readyz").await.problem(401);
+    assert_eq!(health.send(with_token("/readyz")).await.status, 200);
+    assert_eq!(health.get("/metrics").await.status, 200);
 }
 
 #[tokio::test]

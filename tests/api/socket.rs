@@ -573,3 +573,47 @@ async fn a_request_refused_before_its_body_is_read_gets_its_answer_and_connectio
     assert!(wrote.is_ok(), "the upload was cut: {wrote:?}");
     drop(holder);
 }
+
+#[tokio::test]
+async fn past_the_connection_limit_new_clients_wait_until_one_closes() {
+    let server = start(Settings {
+        max_connections: 2,
+        ..Settings::default()
+    })
+    .await;
+    let health = b"GET /healthz HTTP/1.1\r\nhost: t\r\n\r\n";
+    // Two keep-alive clients, each answered once, hold both connections.
+    let mut held = Vec::new();
+    for _ in 0..2 {
+        let mut s = TcpStream::connect(server.addr).await.unwrap();
+        s.write_all(health).await.unwrap();
+        let mut buf = [0u8; 512];
+        let n = tokio::time::timeout(Duration::from_secs(5), s.read(&mut buf))
+            .await
+            .expect("an answer within the limit")
+            .unwrap();
+        assert_eq!(status_of(&String::from_utf8_lossy(&buf[..n])), 200);
+        held.push(s);
+    }
+    // A third connects (the kernel's backlog takes it) but is not served while both are open.
+    let mut third = TcpStream::connect(server.addr).await.unwrap();
+    third
+        .write_all(b"GET /healthz HTTP/1.1\r\nhost: t\r\nconnection: close\r\n\r\n")
+        .await
+        .unwrap();
+    let mut out = Vec::new();
+    let waited =
+        tokio::time::timeout(Duration::from_millis(500), third.read_to_end(&mut out)).await;
+    assert!(
+        waited.is_err() && out.is_empty(),
+        "served past the limit: {:?}",
+        String::from_utf8_lossy(&out)
+    );
+    // One closes: the third is accepted and answered.
+    drop(held.pop());
+    tokio::time::timeout(Duration::from_secs(5), third.read_to_end(&mut out))
+        .await
+        .expect("served once a connection closed")
+        .unwrap();
+    assert_eq!(status_of(&String::from_utf8_lossy(&out)), 200);
+}
