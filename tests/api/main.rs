@@ -1,5 +1,6 @@
 //! The HTTP API, end to end: every endpoint and upload form through `oneshot`, the published
-//! known answers through the API, a catalogue of bad inputs, and a real socket.
+//! known answers through the API, a catalogue of bad inputs, a real socket, and the
+//! binary as the container runs it (non-root, read-only root filesystem).
 
 mod helpers;
 
@@ -7,5 +8,6 @@ mod endpoints;
 mod errors;
 mod known_answers;
 mod openapi;
+mod readonly;
 mod socket;
 mod uploads;

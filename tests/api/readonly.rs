@@ -1,0 +1,224 @@
+//! The binary as the container runs it: a non-root user (uid 10001) on a read-only root
+//! filesystem. Without a container engine here, a private mount namespace (util-linux `unshare`)
+//! remounts `/` read-only for the server alone, as `docker run --read-only` does, and `setpriv`
+//! drops to the container's uid. The service must start, answer analyses, and stop cleanly on
+//! SIGTERM writing nothing.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+/// `sh -c` script run in the new mount namespace: remount `/` read-only, prove it, then exec.
+const READ_ONLY_THEN_EXEC: &str = r#"mount -o remount,bind,ro / || exit 90
+if touch /tmp/ridespec-read-only-probe 2>/dev/null; then exit 91; fi
+exec "$@""#;
+
+/// The command prefix that runs a program under a read-only root, or `None` where this machine
+/// cannot make mount namespaces (then the test says so and checks nothing).
+fn read_only_root() -> Option<Vec<String>> {
+    let uid = String::from_utf8(Command::new("id").arg("-u").output().ok()?.stdout).ok()?;
+    let candidates: Vec<Vec<&str>> = if uid.trim() == "0" {
+        // As root: a mount namespace only, then the container's user.
+        vec![vec![
+            "unshare",
+            "--mount",
+            "--propagation",
+            "private",
+            "sh",
+            "-c",
+            READ_ONLY_THEN_EXEC,
+            "sh",
+            "setpriv",
+            "--reuid",
+            "10001",
+            "--regid",
+            "10001",
+            "--clear-groups",
+        ]]
+    } else {
+        vec![vec![
+            "unshare",
+            "--map-root-user",
+            "--mount",
+            "--propagation",
+            "private",
+            "sh",
+            "-c",
+            READ_ONLY_THEN_EXEC,
+            "sh",
+        ]]
+    };
+    for prefix in candidates {
+        let probe = Command::new(prefix[0])
+            .args(&prefix[1..])
+            .arg("true")
+            .output()
+            .ok()?;
+        match probe.status.code() {
+            Some(0) => return Some(prefix.iter().map(|s| s.to_string()).collect()),
+            // The remount took but writes still succeed: the premise is wrong, fail loudly.
+            Some(91) => panic!("/ remounted read-only still accepts writes"),
+            _ => eprintln!(
+                "cannot make a read-only mount namespace here ({}): {}",
+                probe.status,
+                String::from_utf8_lossy(&probe.stderr).trim()
+            ),
+        }
+    }
+    None
+}
+
+/// The binary and the WTP-46 bump profile copied to a world-readable directory, so the
+/// container's user can reach them wherever the checkout lives; removed on drop.
+struct Staged {
+    dir: std::path::PathBuf,
+}
+
+impl Staged {
+    fn new(name: &str) -> Self {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("ridespec-ro-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+        std::fs::copy(env!("CARGO_BIN_EXE_ridespec"), dir.join("ridespec")).unwrap();
+        std::fs::copy(
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/tests/fixtures/bump_profile_dx0.25_mm.csv"
+            ),
+            dir.join("bump.csv"),
+        )
+        .unwrap();
+        for f in ["ridespec", "bump.csv"] {
+            std::fs::set_permissions(dir.join(f), std::fs::Permissions::from_mode(0o755)).unwrap();
+        }
+        Self { dir }
+    }
+    fn path(&self, file: &str) -> String {
+        self.dir.join(file).to_str().unwrap().to_string()
+    }
+    fn bump(&self) -> Vec<u8> {
+        std::fs::read(self.dir.join("bump.csv")).unwrap()
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// The published IRI of the WTP-46 bump profile over its 30 m (ASTM E1926 / Sayers 1986).
+const WTP46_IRI_M_PER_KM: f64 = 2.04955;
+
+fn exchange(addr: &str, request: &[u8]) -> String {
+    let mut s = TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+    s.write_all(request).unwrap();
+    let mut out = String::new();
+    s.read_to_string(&mut out).unwrap();
+    out
+}
+
+/// Read the JSON log lines on the server's stderr until the "serving" one, and return its address.
+fn bound_address(server: &mut Child) -> String {
+    let stderr = server.stderr.take().unwrap();
+    let mut lines = BufReader::new(stderr).lines();
+    for line in lines.by_ref() {
+        let line = line.unwrap();
+        let Ok(v) = serde_json::from_str::<serde_json::Value>(&line) else {
+            continue;
+        };
+        if v["fields"]["message"] == "serving" {
+            let addr = v["fields"]["addr"].as_str().unwrap().to_string();
+            // Keep draining the log so the server never blocks on a full pipe.
+            std::thread::spawn(move || for _ in lines {});
+            return addr;
+        }
+    }
+    panic!("the server exited before serving: {:?}", server.wait());
+}
+
+#[test]
+fn the_service_serves_and_stops_cleanly_as_non_root_on_a_read_only_root() {
+    let Some(prefix) = read_only_root() else {
+        eprintln!("skipped: no mount namespaces on this machine");
+        return;
+    };
+    let staged = Staged::new("serve");
+    let mut server = Command::new(&prefix[0])
+        .args(&prefix[1..])
+        .args([
+            &staged.path("ridespec"),
+            "serve",
+            "--addr",
+            "127.0.0.1:0",
+            "--log-format",
+            "json",
+        ])
+        .env_remove("RUST_LOG")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let addr = bound_address(&mut server);
+
+    let ready = exchange(
+        &addr,
+        b"GET /readyz HTTP/1.1\r\nhost: t\r\nconnection: close\r\n\r\n",
+    );
+    assert!(ready.starts_with("HTTP/1.1 200"), "{ready}");
+    let body = staged.bump();
+    let mut request = format!(
+        "POST /v1/analyses?units=mm HTTP/1.1\r\nhost: t\r\ncontent-type: text/csv\r\n\
+         content-length: {}\r\nconnection: close\r\n\r\n",
+        body.len()
+    )
+    .into_bytes();
+    request.extend_from_slice(&body);
+    let answer = exchange(&addr, &request);
+    assert!(answer.starts_with("HTTP/1.1 200"), "{answer}");
+    let json: serde_json::Value =
+        serde_json::from_str(answer.split_once("\r\n\r\n").unwrap().1).unwrap();
+    let iri = json["iri"]["m_per_km"].as_f64().unwrap();
+    assert!((iri - WTP46_IRI_M_PER_KM).abs() < 1e-4, "IRI {iri}");
+
+    let killed = Command::new("kill")
+        .args(["-TERM", &server.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = server.wait().unwrap();
+    assert!(status.success(), "exit after SIGTERM: {status}");
+}
+
+#[test]
+fn the_cli_analyses_a_file_on_a_read_only_root() {
+    let Some(prefix) = read_only_root() else {
+        eprintln!("skipped: no mount namespaces on this machine");
+        return;
+    };
+    let staged = Staged::new("cli");
+    let out = Command::new(&prefix[0])
+        .args(&prefix[1..])
+        .args([
+            staged.path("ridespec"),
+            "analyze".into(),
+            staged.path("bump.csv"),
+            "--units".into(),
+            "mm".into(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let iri = json["iri"]["m_per_km"].as_f64().unwrap();
+    assert!((iri - WTP46_IRI_M_PER_KM).abs() < 1e-4, "IRI {iri}");
+}
