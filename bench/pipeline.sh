@@ -8,16 +8,7 @@ venv=bench/.venv
 "$venv/bin/pip" install --quiet --disable-pip-version-check numpy scipy pandas
 cargo build --release --quiet --bin ridespec
 csv=target/bench-profile-2M.csv
-if [ ! -f "$csv" ]; then
-    "$venv/bin/python" - "$csv" <<'PY'
-import sys, numpy as np
-rng = np.random.default_rng(1)
-n, dx = 2_000_000, 0.05
-z = np.cumsum(rng.normal(0, 1e-4, n)) + 0.002 * np.sin(np.arange(n) * dx * 0.3)
-np.savetxt(sys.argv[1], np.column_stack([np.arange(n) * dx, z * 1e3]), fmt=["%.2f", "%.4f"],
-           delimiter=",", header="station_m,elevation_mm", comments="")
-PY
-fi
+[ -f "$csv" ] || "$venv/bin/python" bench/profile_csv.py "$csv" 2000000
 ls -l "$csv"
 measure() {  # label, command...: prints the median wall time (s) and the peak RSS (MiB) of 5 runs
     local label=$1; shift

@@ -1,5 +1,8 @@
 //! Upload parsing: the streaming text reader on profiles of 10 k to 2 M rows, in 64 KiB chunks
 //! as a request body arrives. Throughput in bytes, so criterion reports MB/s.
+//!
+//! With `RIDESPEC_BENCH_CSV=<file>` it also reads that file (`parse/file/<bytes>`): bench/parse.sh
+//! uses it to time ridespec and `pandas.read_csv` on the same bytes in one run.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use ridespec::formats::TextReader;
@@ -17,6 +20,15 @@ fn csv(rows: usize) -> Vec<u8> {
     out.into_bytes()
 }
 
+/// Read `text` as the service reads a body: 64 KiB chunks into columns.
+fn read_chunked(text: &[u8]) -> ridespec::formats::Table {
+    let mut r = TextReader::new(usize::MAX);
+    for chunk in text.chunks(64 * 1024) {
+        r.feed(chunk).unwrap();
+    }
+    r.finish().unwrap()
+}
+
 fn parse(c: &mut Criterion) {
     let mut g = c.benchmark_group("parse");
     g.sample_size(10);
@@ -26,16 +38,15 @@ fn parse(c: &mut Criterion) {
         g.bench_with_input(
             BenchmarkId::new("csv_64k_chunks", rows),
             &text,
-            |b, text| {
-                b.iter(|| {
-                    let mut r = TextReader::new(usize::MAX);
-                    for chunk in text.chunks(64 * 1024) {
-                        r.feed(chunk).unwrap();
-                    }
-                    black_box(r.finish().unwrap())
-                })
-            },
+            |b, text| b.iter(|| black_box(read_chunked(text))),
         );
+    }
+    if let Some(path) = std::env::var_os("RIDESPEC_BENCH_CSV") {
+        let text = std::fs::read(&path).expect("RIDESPEC_BENCH_CSV is readable");
+        g.throughput(Throughput::Bytes(text.len() as u64));
+        g.bench_with_input(BenchmarkId::new("file", text.len()), &text, |b, text| {
+            b.iter(|| black_box(read_chunked(text)))
+        });
     }
     g.finish();
 }
