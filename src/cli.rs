@@ -3,7 +3,7 @@
 use crate::config::AnalyzeArgs;
 use crate::formats::{table_to_profile, TextReader, UploadError};
 use crate::request::{run_analysis, AnalysisRequest, UploadQuery, VehicleSpec};
-use crate::spectral::{InvalidInput, Units};
+use crate::spectral::{InvalidInput, ProfileError, TooManySamples, Units};
 use std::io::{Read, Write};
 
 /// Why `analyze` failed, as one line for stderr.
@@ -13,10 +13,21 @@ pub enum CliError {
     Invalid(#[from] InvalidInput),
     #[error("{0}")]
     Upload(#[from] UploadError),
+    #[error("{0} (--max-samples)")]
+    TooManySamples(TooManySamples),
     #[error("{0}")]
     Io(#[from] std::io::Error),
     #[error("{0}")]
     Json(String),
+}
+
+impl From<ProfileError> for CliError {
+    fn from(e: ProfileError) -> Self {
+        match e {
+            ProfileError::Invalid(i) => CliError::Invalid(i),
+            ProfileError::TooManySamples(t) => CliError::TooManySamples(t),
+        }
+    }
 }
 
 const CHUNK: usize = 1 << 20;
@@ -41,7 +52,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
         if query.has_settings() {
             settings = query.settings()?;
         }
-        (profile.into_profile()?, settings)
+        (profile.into_profile(args.max_samples)?, settings)
     } else {
         let mut reader = TextReader::new(args.max_samples);
         reader.feed(&chunk[..first])?;
@@ -53,7 +64,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
             reader.feed(&chunk[..n])?;
         }
         (
-            table_to_profile(reader.finish()?, &query.table_options())?,
+            table_to_profile(reader.finish()?, &query.table_options(), args.max_samples)?,
             query.settings()?,
         )
     };

@@ -14,7 +14,9 @@ use crate::spectral::halfcar::{self, Axle, Vehicle};
 use crate::spectral::psd::{PsdOptions, MIN_PROFILE_SAMPLES};
 use crate::spectral::report::DEFAULT_SPEEDS_KMH;
 use crate::spectral::response::{self, FrequencyGrid, Road, Scale};
-use crate::spectral::{analyze, AnalysisOptions, InvalidInput, Profile, Report, Units};
+use crate::spectral::{
+    analyze, AnalysisOptions, InvalidInput, Profile, ProfileError, Report, Units,
+};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::borrow::Cow;
 use utoipa::openapi::schema::{
@@ -496,7 +498,9 @@ impl ProfileInput {
         }
     }
 
-    pub fn into_profile(self) -> Result<Profile, InvalidInput> {
+    /// The profile, checked; irregular stations resampled to at most `max_samples` samples per
+    /// track (see [`Profile::from_stations`]).
+    pub fn into_profile(self, max_samples: usize) -> Result<Profile, ProfileError> {
         let tracks = match (self.elevations, self.tracks) {
             (Some(e), None) => {
                 check_coordinates("profile.elevations", &e)?;
@@ -513,14 +517,16 @@ impl ProfileInput {
                     "profile.tracks",
                     "both given",
                     "give elevations or tracks, not both",
-                ))
+                )
+                .into())
             }
             (None, None) => {
                 return Err(InvalidInput::new(
                     "profile.elevations",
                     "missing",
                     "give elevations (or tracks)",
-                ))
+                )
+                .into())
             }
         };
         if let Some(dx) = self.spacing_m {
@@ -535,10 +541,11 @@ impl ProfileInput {
                         "profile.start_m",
                         "given with stations_m",
                         "the first station is the start",
-                    ));
+                    )
+                    .into());
                 }
                 check_coordinates("profile.stations_m", &stations)?;
-                Profile::from_stations(&stations, tracks, self.spacing_m, self.units)
+                Profile::from_stations(&stations, tracks, self.spacing_m, self.units, max_samples)
             }
             None => {
                 let Some(dx) = self.spacing_m else {
@@ -546,7 +553,8 @@ impl ProfileInput {
                         "profile.spacing_m",
                         "missing",
                         "is required without stations_m",
-                    ));
+                    )
+                    .into());
                 };
                 let start = self.start_m.unwrap_or(0.0);
                 if start.is_finite() {
@@ -557,7 +565,7 @@ impl ProfileInput {
                         MAX_ABS_COORDINATE,
                     )?;
                 }
-                Profile::uniform(tracks, dx, start, self.units)
+                Ok(Profile::uniform(tracks, dx, start, self.units)?)
             }
         }
     }

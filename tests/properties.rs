@@ -8,9 +8,11 @@
 //!   with an `InvalidInput` (a 4xx through the service) or answered with finite numbers only.
 //!
 //! The finiteness checks are shared with the fuzz targets (fuzz/fuzz_targets/common/mod.rs).
-//! Tests marked `#[ignore = "bug: ..."]` hold an input that fails today; each one's doc says where
-//! and how to fix it, and it loses its `ignore` when the fix lands (`cargo test --test properties
-//! -- --ignored` runs them; the one that aborts runs in a child process).
+//! Each regression test's doc says what the bug was and what fixed it. A test that holds an input
+//! failing today is marked `#[ignore = "bug: ..."]`, its doc saying where and how to fix it, and
+//! loses its `ignore` when the fix lands (`cargo test --test properties -- --ignored` runs them);
+//! none is, today. The tests whose failure would be an abort or an out-of-memory run in a child
+//! process.
 
 #[path = "../fuzz/fuzz_targets/common/mod.rs"]
 mod common;
@@ -27,12 +29,13 @@ use ridespec::request::VehicleSpec;
 use ridespec::request::{run_analysis, AnalysisRequest, AnalysisSettings, ModesRequest};
 use ridespec::spectral::halfcar;
 use ridespec::spectral::synthetic::SplitMix64;
-use ridespec::spectral::{Profile, Units};
+use ridespec::spectral::{Profile, ProfileError, Units};
 use serde_json::{json, Value};
 use std::sync::OnceLock;
 use tower::ServiceExt;
 
-/// The sample limit the properties run under (as the service's `max_samples`).
+/// The sample limit the properties run under (as the service's `max_samples`); resampling is
+/// held to it too.
 const MAX_SAMPLES: usize = 20_000;
 /// Most samples a resampled profile may have here (see `known bug 1`): the properties step
 /// around larger ones until `Profile::from_stations` bounds them itself.
@@ -299,7 +302,7 @@ proptest! {
         prop_assert_eq!(table.header, t.header);
         prop_assert_eq!(&read_chunked(&text, &sizes, false, MAX_SAMPLES), &Ok(table.clone()));
 
-        let profile = table_to_profile(table, &t.opts)
+        let profile = table_to_profile(table, &t.opts, MAX_SAMPLES)
             .map_err(|e| TestCaseError::fail(format!("table_to_profile: {e}")))?;
         let dx = profile.spacing_m();
         match run_analysis(&profile, &AnalysisSettings::default()) {
@@ -544,7 +547,8 @@ fn resampled(profile: &Value) -> f64 {
 }
 
 /// An analysis request as `POST /v1/analyses` takes it: refused with an `InvalidInput` (or by
-/// serde), or answered with finite numbers only.
+/// serde) or as too many samples, or answered with finite numbers only; and no profile it
+/// analyses, resampled or not, has more than `MAX_SAMPLES` samples per track.
 fn analyse_json(body: &[u8]) -> Result<(), TestCaseError> {
     let Ok(request) = serde_json::from_slice::<AnalysisRequest>(body) else {
         return Ok(()); // a 400 or a 422 from serde
@@ -553,12 +557,14 @@ fn analyse_json(body: &[u8]) -> Result<(), TestCaseError> {
         return Ok(()); // a 413
     }
     let (profile, settings) = request.split();
-    let Ok(profile) = profile.into_profile() else {
-        return Ok(()); // a 422
+    let Ok(profile) = profile.into_profile(MAX_SAMPLES) else {
+        return Ok(()); // a 422, or a 413 for a resampling over the limit
     };
-    if profile.samples() > MAX_SAMPLES {
-        return Ok(());
-    }
+    prop_assert!(
+        profile.samples() <= MAX_SAMPLES,
+        "{} samples per track from into_profile({MAX_SAMPLES})",
+        profile.samples()
+    );
     if let Ok(report) = run_analysis(&profile, &settings) {
         if let Err(e) = common::check_report(&report) {
             return Err(TestCaseError::fail(format!("non-finite report: {e}")));
@@ -739,30 +745,26 @@ fn in_child_process_with_memory(name: &str, limit_kib: Option<u64>, body: impl F
     );
 }
 
-/// Known bug 1, found by the `text_reader` fuzz target in seconds.
+/// Known bug 1, found by the `text_reader` fuzz target in seconds; fixed.
 ///
-/// `Profile::from_stations` resamples irregular stations (or uniform ones at a `spacing_m` that
-/// differs from theirs) to `span / dx + 1` samples with no limit, and allocates them before
-/// anything can refuse the profile. Four rows `0,0 / 1,0 / 2,0 / 3,0` sent as text/csv with
-/// `?spacing_m=1e-12` ask for 3e12 samples: the allocation fails and the process aborts (every
+/// `Profile::from_stations` resampled irregular stations (or uniform ones at a `spacing_m` that
+/// differs from theirs) to `span / dx + 1` samples with no limit, and allocated them before
+/// anything could refuse the profile. Four rows `0,0 / 1,0 / 2,0 / 3,0` sent as text/csv with
+/// `?spacing_m=1e-12` asked for 3e12 samples: the allocation failed and the process aborted (every
 /// request in flight with it). Through JSON the range checks on `spacing_m` do not help: stations
 /// `[0, 1e-4, 2e-4, 1e9]` (all within bounds) have a median spacing of 1e-4 m and resample to 1e13
-/// samples. The debug build meets `as usize + 1` overflowing first when the median is 1e-300.
+/// samples. The debug build met `as usize + 1` overflowing first when the median was 1e-300.
 ///
-/// Fix (src/spectral/profile.rs, `Profile::from_stations`): compute the count as a float and
-/// refuse it before any allocation — `let steps = (span / dx + 1e-9).floor();` then
-/// `if !(steps >= 1.0)` "is longer than the profile", and `if steps + 1.0 > max_samples as f64`
-/// an `InvalidInput` on `profile.spacing_m` ("resampling at this spacing makes N samples, at most
-/// M"), and only then `let samples = steps as usize + 1;`. `max_samples` comes in as a new
-/// parameter of `from_stations`, passed through `formats::table_to_profile` and
-/// `request::ProfileInput::into_profile` from the service's `Limits::max_samples` (and the CLI's
-/// `--max-samples`).
+/// The fix (src/spectral/profile.rs, `Profile::from_stations`): the count is computed as a float
+/// and refused before any allocation — over the caller's `max_samples` per track as
+/// `ProfileError::TooManySamples` (a 413 through the service), and over `MAX_RESAMPLED_SAMPLES` in
+/// all tracks together, whatever the caller's limit, as an `InvalidInput` on `profile.spacing_m`.
 #[test]
 fn irregular_stations_cannot_ask_for_unbounded_samples() {
     in_child_process(
         "irregular_stations_cannot_ask_for_unbounded_samples",
         || {
-            let table = Table {
+            let table = || Table {
                 columns: vec![vec![0.0, 1.0, 2.0, 3.0], vec![0.0; 4]],
                 header: false,
             };
@@ -770,28 +772,44 @@ fn irregular_stations_cannot_ask_for_unbounded_samples() {
                 spacing_m: Some(1e-12),
                 ..TableOptions::default()
             };
-            assert!(table_to_profile(table, &opts).is_err());
+            let e = table_to_profile(table(), &opts, MAX_SAMPLES).unwrap_err();
+            assert!(
+                matches!(e, ProfileError::TooManySamples(ref t) if t.field == "spacing_m"),
+                "{e}"
+            );
+            let e = table_to_profile(table(), &opts, usize::MAX).unwrap_err();
+            assert!(matches!(e, ProfileError::Invalid(_)), "{e}");
 
             let body = br#"{"profile": {"elevations": [0, 0.001, 0.002, 0.003],
                                     "stations_m": [0, 1e-4, 2e-4, 1e9]}}"#;
             let request: AnalysisRequest = serde_json::from_slice(body).unwrap();
-            assert!(request.split().0.into_profile().is_err());
+            let profile = request.split().0;
+            let e = profile.clone().into_profile(MAX_SAMPLES).unwrap_err();
+            assert!(
+                matches!(e, ProfileError::TooManySamples(ref t) if t.field == "profile.spacing_m"),
+                "{e}"
+            );
+            let e = profile.into_profile(usize::MAX).unwrap_err();
+            assert!(matches!(e, ProfileError::Invalid(_)), "{e}");
         },
     );
 }
 
-/// Known bug 1 again, where the debug build panics rather than aborting: a median station
-/// spacing of 1e-300 m makes `(span / dx + 1e-9).floor() as usize` saturate and the `+ 1` after it
+/// Known bug 1 again, where the debug build panicked rather than aborting: a median station
+/// spacing of 1e-300 m made `(span / dx + 1e-9).floor() as usize` saturate and the `+ 1` after it
 /// overflow (`attempt to add with overflow`, src/spectral/profile.rs, `Profile::from_stations`). A
-/// release build wraps to 0 samples and answers "spacing_m is longer than the profile (1 m)",
-/// which is not what is wrong. Fix: the one of `irregular_stations_cannot_ask_for_unbounded_samples`.
+/// release build wrapped to 0 samples and answered "spacing_m is longer than the profile (1 m)",
+/// which is not what is wrong. Fixed with `irregular_stations_cannot_ask_for_unbounded_samples`:
+/// refused whatever the caller's limit.
 #[test]
 fn a_tiny_median_spacing_is_refused_not_overflowed() {
     let body =
         br#"{"profile": {"elevations": [0, 0, 0, 0], "stations_m": [0, 1e-300, 2e-300, 1]}}"#;
     let request: AnalysisRequest = serde_json::from_slice(body).unwrap();
-    let e = request.split().0.into_profile().unwrap_err();
-    assert_eq!(e.field, "profile.spacing_m");
+    for limit in [MAX_SAMPLES, usize::MAX] {
+        let e = request.profile.clone().into_profile(limit).unwrap_err();
+        assert_eq!(e.field(), "profile.spacing_m", "{e}");
+    }
 }
 
 /// Known bug 2: `MAX_LINE_BYTES` is enforced only on the carry between two chunks
@@ -841,16 +859,14 @@ fn post(path: &str, content_type: &str, body: Vec<u8>) -> (StatusCode, Value) {
 }
 
 /// Known bug 1 as the `multipart` fuzz target met it (a 10 s timeout; the artifact had one
-/// station mutated from 514.7 to 514595.88): a few hundred rows at 0.25 m whose last station is
-/// far away resample to hundreds of thousands of samples, and the service analyses them although
-/// its `max_samples` is 20 000 — the limit is checked on the rows read, never on the profile
-/// analysed. Expected: 413 (too many samples) before any resampling.
+/// station mutated from 514.7 to 514595.88); fixed. A few hundred rows at 0.25 m whose last station
+/// is far away resample to hundreds of thousands of samples, and the service analysed them although
+/// its `max_samples` is 20 000 — the limit was checked on the rows read, never on the profile
+/// analysed. Expected: 413 (too many samples) before any resampling, for every body form.
 ///
-/// Fix: the `max_samples` parameter of `Profile::from_stations` above, its refusal mapped to
-/// `AppError::TooManySamples` (413) in src/http/analyses.rs for all three body forms; failing
-/// that, at least `if profile.samples() > max_samples { return Err(AppError::TooManySamples {
-/// limit: max_samples }) }` in `create` once the profile is built (after the allocation, so it
-/// bounds the analysis but not the memory).
+/// The fix: f62ce5c checked `max_samples` in `create` once the profile was built (after the
+/// allocation); `Profile::from_stations` now takes the limit and refuses such a resampling before
+/// it allocates (see `resampling_allocates_no_more_than_max_samples_allows`).
 #[test]
 fn a_resampled_profile_is_held_to_max_samples() {
     let mut rows: String = (0..200)
@@ -881,29 +897,29 @@ fn a_resampled_profile_is_held_to_max_samples() {
     );
 }
 
-/// Known bug 1, what its fix (f62ce5c) left: `Profile::from_stations` now refuses more than
-/// `MAX_RESAMPLED_SAMPLES` (20 M) samples *per track* before allocating, and the handler refuses
-/// more than `max_samples` after. Between the two, a 140-byte upload of four rows and sixteen
-/// columns (a station and fifteen tracks) whose last station is 19 999 m away, at a median spacing
-/// of 1 mm, is resampled to 15 tracks x 20 M samples: 2.4 GB allocated and seconds of work,
-/// whatever `max_samples` says, before the 413. (The `text_reader` target with its gates off
-/// meets it as an out-of-memory: 2 164 MB.) Here the service's `max_samples` is 20 000 and the
-/// child process has 1 GB of address space: the answer must be a 413 without the allocation.
+/// Known bug 1, what its first fix (f62ce5c) left; fixed. `Profile::from_stations` refused more
+/// than `MAX_RESAMPLED_SAMPLES` (20 M) samples *per track* before allocating, and the handler
+/// refused more than `max_samples` after. Between the two, a 140-byte upload of four rows and
+/// sixteen columns (a station and fifteen tracks) whose last station is 19 999 m away, at a median
+/// spacing of 1 mm, was resampled to 15 tracks x 20 M samples: 2.4 GB allocated and seconds of
+/// work, whatever `max_samples` said, before the 413. (The `text_reader` target with its gates off
+/// met it as an out-of-memory: 2 164 MB.) Here the service's `max_samples` is 20 000 and the child
+/// process has 1 GB of address space: the answer must be a 413 without the allocation.
 ///
-/// Fix (src/spectral/profile.rs, `Profile::from_stations`): bound what is allocated, not samples
-/// per track — give `from_stations` the caller's limit (a `max_samples: usize` parameter, passed
-/// by `formats::table_to_profile` and `request::ProfileInput::into_profile` from
-/// `Limits::max_samples` in src/http/analyses.rs and from `--max-samples` in src/cli.rs) and refuse
-/// `steps + 1.0 > max_samples as f64` with the 413 the handler gives; at the least, refuse
-/// `(steps + 1.0) * tracks.len() as f64 > MAX_RESAMPLED_SAMPLES as f64`.
+/// The fix (src/spectral/profile.rs, `Profile::from_stations`): it takes the caller's limit (a
+/// `max_samples` parameter, passed by `formats::table_to_profile` and
+/// `request::ProfileInput::into_profile` from `Limits::max_samples` in src/http/analyses.rs and
+/// from `--max-samples` in src/cli.rs) and refuses `steps + 1 > max_samples` before it allocates,
+/// as `ProfileError::TooManySamples`, which the service answers with its 413 (`too-many-samples`,
+/// the field the spacing); and `MAX_RESAMPLED_SAMPLES` now bounds all tracks together.
 #[test]
-#[ignore = "bug: resampling may still allocate 15 tracks x 20 M samples before max_samples is applied"]
 fn resampling_allocates_no_more_than_max_samples_allows() {
     in_child_process_with_memory(
         "resampling_allocates_no_more_than_max_samples_allows",
         Some(1 << 20),
         || {
-            let rows: String = ["0", "0.001", "0.002", "19999"]
+            let stations = ["0", "0.001", "0.002", "19999"];
+            let rows: String = stations
                 .iter()
                 .map(|x| format!("{x}{}\n", " 0".repeat(15)))
                 .collect();
@@ -914,6 +930,25 @@ fn resampling_allocates_no_more_than_max_samples_allows() {
                 "{}",
                 answer["detail"]
             );
+            let resampled_too_many = |problem: &Value, field: &str| {
+                assert_eq!(problem["type"], "urn:ridespec:problem:too-many-samples");
+                assert_eq!(problem["field"], field);
+                let detail = problem["detail"].as_str().unwrap();
+                assert!(
+                    detail.starts_with(&format!("{field}: resampling 19999 m at 0.001 m (the stations' median spacing) makes 1999"))
+                        && detail.ends_with(" samples per track, at most 20000 (RIDESPEC_MAX_SAMPLES)"),
+                    "{detail}"
+                );
+            };
+            resampled_too_many(&answer, "spacing_m");
+
+            let body = json!({"profile": {
+                "tracks": vec![vec![0.0; 4]; 15],
+                "stations_m": [0.0, 0.001, 0.002, 19999.0],
+            }});
+            let (status, answer) = post_json("/v1/analyses", serde_json::to_vec(&body).unwrap());
+            assert_eq!(status, StatusCode::PAYLOAD_TOO_LARGE, "{answer}");
+            resampled_too_many(&answer, "profile.spacing_m");
         },
     );
 }

@@ -476,13 +476,15 @@ proptest! {
     fn resampling_a_uniform_profile_changes_nothing(n in 70usize..400, dx in 0.01f64..1.0, start in -100.0f64..100.0) {
         let z = synthetic::iso_profile(n, dx, 256e-6, 2.0, n as u64);
         let stations: Vec<f64> = (0..n).map(|i| start + i as f64 * dx).collect();
-        let p = Profile::from_stations(&stations, vec![z.clone()], None, Units::M).unwrap();
+        let p = Profile::from_stations(&stations, vec![z.clone()], None, Units::M, usize::MAX)
+            .unwrap();
         prop_assert!(!p.resampled());
         prop_assert_eq!(p.samples(), n);
         prop_assert!((p.spacing_m() - dx).abs() < 1e-9 * dx);
         prop_assert_eq!(&p.tracks()[0], &z);
         // Asking for the spacing it already has is no resampling either.
-        let q = Profile::from_stations(&stations, vec![z.clone()], Some(dx), Units::M).unwrap();
+        let q = Profile::from_stations(&stations, vec![z.clone()], Some(dx), Units::M, usize::MAX)
+            .unwrap();
         prop_assert_eq!(&q.tracks()[0], &z);
     }
 }

@@ -33,7 +33,7 @@ fn analysis(data: &[u8]) {
             return; // known bug 1: unbounded resampling
         }
     }
-    let Ok(profile) = profile.into_profile() else {
+    let Ok(profile) = profile.into_profile(MAX_SAMPLES) else {
         return;
     };
     // Irregular stations are resampled: keep the run fast.

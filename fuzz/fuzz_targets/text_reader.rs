@@ -92,7 +92,7 @@ fuzz_target!(|data: &[u8]| {
     {
         return; // known bug 1: unbounded resampling
     }
-    let Ok(profile) = table_to_profile(table, &opts) else {
+    let Ok(profile) = table_to_profile(table, &opts, MAX_ROWS) else {
         return;
     };
     if profile.samples() > MAX_ANALYSED {

@@ -10,7 +10,7 @@
 //! spaces between columns) are not a single-byte delimiter it can split, and parsing straight from
 //! the body's byte chunks into `f64` columns with `fast-float2` keeps every line allocation-free.
 
-use crate::spectral::{InvalidInput, Profile, Units};
+use crate::spectral::{InvalidInput, Profile, ProfileError, TooManySamples, Units};
 
 /// Longest line accepted (bytes); a profile row is tens of bytes.
 pub const MAX_LINE_BYTES: usize = 64 * 1024;
@@ -309,7 +309,14 @@ pub struct TableOptions {
 }
 
 /// A profile from a table: one column of elevations, or stations then one column per track.
-pub fn table_to_profile(table: Table, opts: &TableOptions) -> Result<Profile, InvalidInput> {
+///
+/// `max_samples` bounds the samples per track a resampling of irregular stations may make (see
+/// [`Profile::from_stations`]); the spacing a refusal names is the query string's `spacing_m`.
+pub fn table_to_profile(
+    table: Table,
+    opts: &TableOptions,
+    max_samples: usize,
+) -> Result<Profile, ProfileError> {
     let mut columns = table.columns;
     if columns.len() == 1 {
         let Some(dx) = opts.spacing_m else {
@@ -317,12 +324,26 @@ pub fn table_to_profile(table: Table, opts: &TableOptions) -> Result<Profile, In
                 "spacing_m",
                 "missing",
                 "a one-column upload (elevations only) needs spacing_m",
-            ));
+            )
+            .into());
         };
-        return Profile::uniform(columns, dx, opts.start_m.unwrap_or(0.0), opts.units);
+        return Ok(Profile::uniform(
+            columns,
+            dx,
+            opts.start_m.unwrap_or(0.0),
+            opts.units,
+        )?);
     }
     let stations = columns.remove(0);
-    Profile::from_stations(&stations, columns, opts.spacing_m, opts.units)
+    Profile::from_stations(&stations, columns, opts.spacing_m, opts.units, max_samples).map_err(
+        |e| match e {
+            ProfileError::TooManySamples(t) => ProfileError::TooManySamples(TooManySamples {
+                field: "spacing_m".into(),
+                ..t
+            }),
+            e => e,
+        },
+    )
 }
 
 /// Read a whole upload held in memory.

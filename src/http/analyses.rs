@@ -76,7 +76,7 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
                 return Err(AppError::TooManySamples { limit: max_samples });
             }
             let (profile, settings) = request.split();
-            (profile.into_profile()?, settings)
+            (profile.into_profile(max_samples)?, settings)
         }
         MediaType::Text => {
             let settings = query.settings()?;
@@ -84,7 +84,7 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
             let mut reader = TextReader::new(max_samples);
             stream_text(&parts.headers, body, limit, &mut reader).await?;
             (
-                table_to_profile(reader.finish()?, &query.table_options())?,
+                table_to_profile(reader.finish()?, &query.table_options(), max_samples)?,
                 settings,
             )
         }
@@ -92,7 +92,8 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
         MediaType::Missing => return Err(AppError::UnsupportedMediaType("(none)".into())),
         MediaType::Other(t) => return Err(AppError::UnsupportedMediaType(t)),
     };
-    // The limit holds for the profile analysed, resampled or not, not only for the rows read.
+    // The limit holds for the profile analysed, resampled or not, not only for the rows read
+    // (a resampling is held to it before it allocates, in `Profile::from_stations`).
     if profile.samples() > max_samples {
         return Err(AppError::TooManySamples { limit: max_samples });
     }
@@ -188,5 +189,9 @@ async fn read_multipart(
         Some(o) => o,
         None => query.settings()?,
     };
-    Ok((table_to_profile(table, &query.table_options())?, settings))
+    let max_samples = state.limits.max_samples;
+    Ok((
+        table_to_profile(table, &query.table_options(), max_samples)?,
+        settings,
+    ))
 }

@@ -1,7 +1,7 @@
 //! Every failure as an RFC 9457 `application/problem+json` response.
 
 use crate::formats::UploadError;
-use crate::spectral::{excerpt, InvalidInput};
+use crate::spectral::{excerpt, InvalidInput, ProfileError, TooManySamples};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
@@ -45,6 +45,10 @@ pub enum AppError {
     BodyTooLarge { limit: usize },
     #[error("more than {limit} samples")]
     TooManySamples { limit: usize },
+    /// Resampling irregular stations would make more samples than the limit (413, as
+    /// `TooManySamples`, the field the spacing).
+    #[error(transparent)]
+    TooManyResampled(TooManySamples),
     #[error("saturated")]
     Overloaded,
     #[error("timed out after {0} s")]
@@ -68,15 +72,24 @@ impl From<UploadError> for AppError {
     }
 }
 
+impl From<ProfileError> for AppError {
+    fn from(e: ProfileError) -> Self {
+        match e {
+            ProfileError::Invalid(i) => AppError::Invalid(i),
+            ProfileError::TooManySamples(t) => AppError::TooManyResampled(t),
+        }
+    }
+}
+
 impl AppError {
     pub fn status(&self) -> StatusCode {
         match self {
             AppError::Invalid(_) => StatusCode::UNPROCESSABLE_ENTITY,
             AppError::MalformedJson(_) | AppError::BadRequest(_) => StatusCode::BAD_REQUEST,
             AppError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
-            AppError::BodyTooLarge { .. } | AppError::TooManySamples { .. } => {
-                StatusCode::PAYLOAD_TOO_LARGE
-            }
+            AppError::BodyTooLarge { .. }
+            | AppError::TooManySamples { .. }
+            | AppError::TooManyResampled(_) => StatusCode::PAYLOAD_TOO_LARGE,
             AppError::Overloaded | AppError::Timeout(_) => StatusCode::SERVICE_UNAVAILABLE,
             AppError::NotFound(_) => StatusCode::NOT_FOUND,
             AppError::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
@@ -118,6 +131,13 @@ impl AppError {
                 format!("a profile may have at most {limit} samples (RIDESPEC_MAX_SAMPLES)"),
                 Some("profile".to_string()),
                 None,
+            ),
+            AppError::TooManyResampled(t) => (
+                "too-many-samples",
+                "Too many samples",
+                format!("{t} (RIDESPEC_MAX_SAMPLES)"),
+                Some(t.field.clone()),
+                Some(excerpt(&t.spacing_m.to_string())),
             ),
             AppError::Overloaded => (
                 "overloaded",

@@ -9,7 +9,9 @@
 //! * [`report`] — one function that computes the whole analysis of one profile.
 //!
 //! Every rejection is an [`InvalidInput`] that names the field and the value, so a caller (the HTTP
-//! service, the CLI) can report it without knowing where it came from.
+//! service, the CLI) can report it without knowing where it came from; the one exception is a
+//! resampling to more samples than the caller's limit ([`TooManySamples`], in a [`ProfileError`]),
+//! which is a limit exceeded rather than a value refused.
 
 pub mod halfcar;
 pub mod iri;
@@ -21,7 +23,7 @@ pub mod response;
 pub mod synthetic;
 
 pub use halfcar::{Axle, Mode, Vehicle};
-pub use profile::{Profile, Units};
+pub use profile::{Profile, ProfileError, TooManySamples, Units};
 pub use report::{analyze, AnalysisOptions, Report};
 
 use std::fmt::Display;

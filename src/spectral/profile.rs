@@ -5,10 +5,86 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use utoipa::ToSchema;
 
-/// Most samples a resampling may make, all tracks together; the service's own limit applies after.
+/// Most samples a resampling may make, all tracks together, whatever the caller's own limit per
+/// track (a library caller may pass `usize::MAX`).
 pub const MAX_RESAMPLED_SAMPLES: usize = 20_000_000;
 /// Relative tolerance within which station spacings count as uniform.
 pub const UNIFORM_TOLERANCE: f64 = 1e-6;
+
+/// Why [`Profile::from_stations`] (and whatever builds a profile through it) refused its input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProfileError {
+    /// A value it cannot accept.
+    #[error(transparent)]
+    Invalid(#[from] InvalidInput),
+    /// Resampling would make more samples per track than the caller allows (refused before
+    /// anything is allocated).
+    #[error(transparent)]
+    TooManySamples(#[from] TooManySamples),
+}
+
+impl ProfileError {
+    /// The offending field, as the request names it.
+    pub fn field(&self) -> &str {
+        match self {
+            ProfileError::Invalid(i) => &i.field,
+            ProfileError::TooManySamples(t) => &t.field,
+        }
+    }
+}
+
+/// A resampling to more samples per track than the caller's limit.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct TooManySamples {
+    /// The spacing resampled at, as the request names it (`profile.spacing_m`, or `spacing_m` in
+    /// a query string).
+    pub field: String,
+    /// The spacing resampled at (m).
+    pub spacing_m: f64,
+    /// Whether that spacing is the stations' median (none was given).
+    pub median: bool,
+    /// Distance from the first station to the last (m).
+    pub span_m: f64,
+    /// Samples per track the resampling would make (a float: it may be beyond any `usize`).
+    pub samples: f64,
+    /// The caller's limit, samples per track.
+    pub limit: usize,
+}
+
+impl std::fmt::Display for TooManySamples {
+    /// `profile.spacing_m: resampling 19999 m at 0.001 m (the stations' median spacing) makes
+    /// 19999001 samples per track, at most 20000`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let samples = if self.samples <= 2f64.powi(53) {
+            format!("{}", self.samples)
+        } else {
+            format!("{:.3e}", self.samples)
+        };
+        write!(
+            f,
+            "{}: resampling {} m at {} m{} makes {samples} samples per track, at most {}",
+            self.field,
+            metres(self.span_m),
+            metres(self.spacing_m),
+            if self.median {
+                " (the stations' median spacing)"
+            } else {
+                ""
+            },
+            self.limit
+        )
+    }
+}
+
+/// A length as `{}` prints it where that is short, else in scientific notation (`{}` writes
+/// 1e-300 with 300 zeros).
+fn metres(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
 
 /// Units of the elevations as uploaded.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
@@ -82,12 +158,19 @@ impl Profile {
     /// Stations must increase strictly. Uniform stations (every spacing within
     /// [`UNIFORM_TOLERANCE`] of the mean) are taken as they are; otherwise each track is linearly
     /// resampled at `spacing_m`, or at the median station spacing when none is given.
+    ///
+    /// `max_samples` is the caller's limit on the samples per track a resampling may make: more
+    /// is refused as [`ProfileError::TooManySamples`] before anything is allocated, and so is
+    /// more than [`MAX_RESAMPLED_SAMPLES`] in all tracks together, whatever the limit (as an
+    /// [`InvalidInput`]). Stations taken as they are make no new samples; the caller bounds
+    /// those as it reads them.
     pub fn from_stations(
         stations: &[f64],
         tracks: Vec<Vec<f64>>,
         spacing_m: Option<f64>,
         units: Units,
-    ) -> Result<Self, InvalidInput> {
+        max_samples: usize,
+    ) -> Result<Self, ProfileError> {
         check_tracks(&tracks)?;
         if stations.len() != tracks[0].len() {
             return Err(InvalidInput::new(
@@ -97,7 +180,8 @@ impl Profile {
                     "must have one station per elevation ({} elevations)",
                     tracks[0].len()
                 ),
-            ));
+            )
+            .into());
         }
         for (i, &s) in stations.iter().enumerate() {
             if !s.is_finite() {
@@ -105,7 +189,8 @@ impl Profile {
                     format!("profile.stations_m[{i}]"),
                     s,
                     "must be a finite number",
-                ));
+                )
+                .into());
             }
             if i > 0 && s <= stations[i - 1] {
                 return Err(InvalidInput::new(
@@ -115,7 +200,8 @@ impl Profile {
                         "stations must increase strictly (previous {})",
                         stations[i - 1]
                     ),
-                ));
+                )
+                .into());
             }
         }
         if let Some(dx) = spacing_m {
@@ -131,7 +217,7 @@ impl Profile {
         let requested_differs =
             spacing_m.is_some_and(|dx| (dx - mean).abs() > UNIFORM_TOLERANCE * mean);
         if uniform && !requested_differs {
-            return Self::uniform(tracks, mean, start, units);
+            return Ok(Self::uniform(tracks, mean, start, units)?);
         }
         let dx = match spacing_m {
             Some(dx) => dx,
@@ -145,17 +231,31 @@ impl Profile {
                 "profile.spacing_m",
                 dx,
                 format!("is longer than the profile ({span} m)"),
-            ));
+            )
+            .into());
+        }
+        if steps + 1.0 > max_samples as f64 {
+            return Err(TooManySamples {
+                field: "profile.spacing_m".into(),
+                spacing_m: dx,
+                median: spacing_m.is_none(),
+                span_m: span,
+                samples: steps + 1.0,
+                limit: max_samples,
+            }
+            .into());
         }
         if (steps + 1.0) * tracks.len() as f64 > MAX_RESAMPLED_SAMPLES as f64 {
             return Err(InvalidInput::new(
                 "profile.spacing_m",
                 dx,
                 format!(
-                    "resampling {span} m at this spacing makes {:.3e} samples in all tracks, at most {MAX_RESAMPLED_SAMPLES}",
+                    "resampling {} m at this spacing makes {:.3e} samples in all tracks, at most {MAX_RESAMPLED_SAMPLES}",
+                    metres(span),
                     (steps + 1.0) * tracks.len() as f64
                 ),
-            ));
+            )
+            .into());
         }
         let samples = steps as usize + 1;
         let resampled: Vec<Vec<f64>> = tracks
@@ -286,7 +386,7 @@ mod tests {
         // z = 2 x + 1 is reproduced exactly by linear interpolation at any station.
         let s = [0.0, 0.1, 0.35, 0.4, 0.9, 1.0];
         let z: Vec<f64> = s.iter().map(|x| 2.0 * x + 1.0).collect();
-        let p = Profile::from_stations(&s, vec![z], Some(0.25), Units::M).unwrap();
+        let p = Profile::from_stations(&s, vec![z], Some(0.25), Units::M, 5).unwrap();
         assert!(p.resampled());
         assert_eq!(p.samples(), 5);
         for (i, v) in p.tracks()[0].iter().enumerate() {
@@ -306,8 +406,69 @@ mod tests {
         assert_eq!(e.field, "profile.elevations[1]");
         let e = Profile::uniform(vec![vec![0.0, 1.0]], -0.25, 0.0, Units::M).unwrap_err();
         assert_eq!(e.field, "profile.spacing_m");
-        let e = Profile::from_stations(&[0.0, 1.0, 1.0], vec![vec![0.0; 3]], None, Units::M)
-            .unwrap_err();
-        assert_eq!(e.field, "profile.stations_m[2]");
+        let e = Profile::from_stations(
+            &[0.0, 1.0, 1.0],
+            vec![vec![0.0; 3]],
+            None,
+            Units::M,
+            usize::MAX,
+        )
+        .unwrap_err();
+        assert_eq!(e.field(), "profile.stations_m[2]");
+    }
+
+    #[test]
+    fn resampling_is_held_to_the_callers_limit_per_track() {
+        let s = [0.0, 0.1, 0.35, 0.4, 0.9, 1.0];
+        let z = || vec![0.0; s.len()];
+        // 1 m at 0.25 m is 5 samples a track: at the limit, taken; one over it, refused.
+        let p = Profile::from_stations(&s, vec![z(), z(), z()], Some(0.25), Units::M, 5).unwrap();
+        assert_eq!(p.samples(), 5);
+        let e =
+            Profile::from_stations(&s, vec![z(), z(), z()], Some(0.25), Units::M, 4).unwrap_err();
+        assert_eq!(
+            e,
+            ProfileError::TooManySamples(TooManySamples {
+                field: "profile.spacing_m".into(),
+                spacing_m: 0.25,
+                median: false,
+                span_m: 1.0,
+                samples: 5.0,
+                limit: 4,
+            })
+        );
+        assert_eq!(
+            e.to_string(),
+            "profile.spacing_m: resampling 1 m at 0.25 m makes 5 samples per track, at most 4"
+        );
+        // At the median spacing, and far beyond any usize.
+        let e = Profile::from_stations(
+            &[0.0, 1e-300, 2e-300, 1.0],
+            vec![vec![0.0; 4]],
+            None,
+            Units::M,
+            100,
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "profile.spacing_m: resampling 1 m at 1e-300 m (the stations' median spacing) makes \
+             1.000e300 samples per track, at most 100"
+        );
+        // Stations taken as they are make no new samples: no limit applies.
+        let uniform = [0.0, 1.0, 2.0, 3.0];
+        assert!(Profile::from_stations(&uniform, vec![vec![0.0; 4]], None, Units::M, 2).is_ok());
+    }
+
+    #[test]
+    fn resampling_is_held_to_max_resampled_samples_in_all_tracks_whatever_the_limit() {
+        // 15 tracks of 2 M samples: each under any per-track limit, 30 M together.
+        let s = [0.0, 1e-3, 2e-3, 1999.999];
+        let tracks = vec![vec![0.0; 4]; 15];
+        let e = Profile::from_stations(&s, tracks, None, Units::M, usize::MAX).unwrap_err();
+        assert!(
+            matches!(e, ProfileError::Invalid(ref i) if i.field == "profile.spacing_m"),
+            "{e}"
+        );
     }
 }
