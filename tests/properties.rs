@@ -37,9 +37,6 @@ use tower::ServiceExt;
 /// The sample limit the properties run under (as the service's `max_samples`); resampling is
 /// held to it too.
 const MAX_SAMPLES: usize = 20_000;
-/// Most samples a resampled profile may have here (see `known bug 1`): the properties step
-/// around larger ones until `Profile::from_stations` bounds them itself.
-const MAX_RESAMPLED: f64 = 2e5;
 
 fn read_chunked(
     text: &[u8],
@@ -537,15 +534,6 @@ prop_compose! {
     }
 }
 
-/// The samples `Profile::from_stations` would resample `profile` to, where it has stations.
-fn resampled(profile: &Value) -> f64 {
-    let Some(stations) = profile["stations_m"].as_array() else {
-        return 0.0;
-    };
-    let stations: Vec<f64> = stations.iter().filter_map(Value::as_f64).collect();
-    common::resampled_samples(&stations, profile["spacing_m"].as_f64())
-}
-
 /// An analysis request as `POST /v1/analyses` takes it: refused with an `InvalidInput` (or by
 /// serde) or as too many samples, or answered with finite numbers only; and no profile it
 /// analyses, resampled or not, has more than `MAX_SAMPLES` samples per track.
@@ -578,8 +566,6 @@ proptest! {
 
     #[test]
     fn json_analysis_requests_are_refused_or_finite(body in analysis_json()) {
-        // Known bug 1 (see `irregular_stations_cannot_ask_for_unbounded_samples`): stepped round.
-        prop_assume!(resampled(&body["profile"]) <= MAX_RESAMPLED);
         analyse_json(&serde_json::to_vec(&body).unwrap())?;
     }
 

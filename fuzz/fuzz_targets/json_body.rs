@@ -3,8 +3,9 @@
 //! * `ModesRequest` (`POST /v1/vehicle/modes`): the vehicle resolved, `halfcar::modes`;
 //! * `ResponseRequest` (`POST /v1/vehicle/response`): vehicle and road resolved, `response::responses`.
 //!
-//! Asserted: no panic, and every number of every result finite (a rejection is an `InvalidInput`,
-//! which is fine).
+//! Asserted: no panic; a profile has at most the limit's samples per track, however it was
+//! resampled; every number of every result finite (a rejection is an `InvalidInput`, or a
+//! resampling over the limit, which is fine).
 
 #![no_main]
 
@@ -17,7 +18,8 @@ use ridespec::request::{
 use ridespec::spectral::halfcar;
 use ridespec::spectral::response;
 
-/// The fuzz service's sample limit (checked before the profile is built, as the handler does).
+/// The fuzz service's sample limit: checked on the request before the profile is built, as the
+/// handler does, and given to `into_profile` for any resampling.
 const MAX_SAMPLES: usize = 20_000;
 
 fn analysis(data: &[u8]) {
@@ -28,18 +30,15 @@ fn analysis(data: &[u8]) {
         return;
     }
     let (profile, settings) = request.split();
-    if let (true, Some(stations)) = (common::gates_on(), &profile.stations_m) {
-        if common::resamples_hugely(stations, profile.spacing_m) {
-            return; // known bug 1: unbounded resampling
-        }
-    }
     let Ok(profile) = profile.into_profile(MAX_SAMPLES) else {
         return;
     };
-    // Irregular stations are resampled: keep the run fast.
-    if profile.samples() > MAX_SAMPLES {
-        return;
-    }
+    // Irregular stations are resampled, never beyond the limit.
+    assert!(
+        profile.samples() <= MAX_SAMPLES,
+        "{} samples per track",
+        profile.samples()
+    );
     if let Ok(report) = run_analysis(&profile, &settings) {
         if let Err(e) = common::check_report(&report) {
             panic!("non-finite analysis output: {e}");

@@ -71,42 +71,12 @@ fn frames(body: &[u8], seed: u8) -> Vec<Result<Bytes, std::io::Error>> {
     out
 }
 
-/// Known bug 1 (see common::resampled_samples): whether the profile part, read as the handler
-/// reads it, has stations that would resample to more than a million samples.
-fn profile_resamples_hugely(runtime: &tokio::runtime::Runtime, query: &str, body: &[u8]) -> bool {
-    let spacing = query
-        .split(['?', '&'])
-        .find_map(|kv| kv.strip_prefix("spacing_m="))
-        .and_then(|v| v.parse::<f64>().ok());
-    let stream =
-        futures_util::stream::iter([Ok::<_, std::io::Error>(Bytes::copy_from_slice(body))]);
-    let mut multipart = multer::Multipart::new(stream, "FUZZ");
-    runtime.block_on(async {
-        while let Ok(Some(field)) = multipart.next_field().await {
-            if field.name() != Some("profile") {
-                continue;
-            }
-            let Ok(bytes) = field.bytes().await else {
-                return false;
-            };
-            return match ridespec::formats::read_text(&bytes, 20_000) {
-                Ok(t) if t.columns.len() > 1 => common::resamples_hugely(&t.columns[0], spacing),
-                _ => false,
-            };
-        }
-        false
-    })
-}
-
 fuzz_target!(|data: &[u8]| {
     let [query, split, body @ ..] = data else {
         return;
     };
     let f = fixture();
     let query = QUERIES[(query & 7) as usize];
-    if common::gates_on() && profile_resamples_hugely(&f.runtime, query, body) {
-        return; // known bug 1: unbounded resampling
-    }
     let req = Request::post(format!("/v1/analyses{query}"))
         .header(header::CONTENT_TYPE, "multipart/form-data; boundary=FUZZ")
         .body(Body::from_stream(futures_util::stream::iter(frames(

@@ -1,13 +1,15 @@
 //! Arbitrary bytes through the delimited-text reader, in arbitrary chunks, then into a profile and,
-//! when one is accepted and small, through the whole analysis.
+//! when one is accepted (at most 20 000 samples a track, resampled or not), through the whole
+//! analysis.
 //!
 //! Input layout (so that a seed is a profile file with two bytes in front):
 //! * byte 0: the table options (spacing, units, start) — see `OPTIONS`;
 //! * byte 1: the chunking: 0 = one piece, else a seed for chunk lengths 1..=byte1;
 //! * the rest: the upload.
 //!
-//! Asserted: no panic; reading in chunks gives exactly what reading in one piece gives; a report
-//! has only finite numbers.
+//! Asserted: no panic; reading in chunks gives exactly what reading in one piece gives; a profile
+//! has at most the limit's samples per track, however it was resampled; a report has only finite
+//! numbers.
 
 #![no_main]
 
@@ -18,10 +20,8 @@ use ridespec::formats::{table_to_profile, TableOptions, TextReader};
 use ridespec::request::{run_analysis, AnalysisSettings};
 use ridespec::spectral::Units;
 
-/// Rows the reader takes (the fuzz service's sample limit).
-const MAX_ROWS: usize = 20_000;
-/// Largest profile analysed (samples per track, after any resampling).
-const MAX_ANALYSED: usize = 20_000;
+/// Rows the reader takes, and samples per track a resampling may make (the fuzz service's limit).
+const MAX_SAMPLES: usize = 20_000;
 
 const SPACINGS: [Option<f64>; 8] = [
     None,
@@ -72,11 +72,11 @@ fuzz_target!(|data: &[u8]| {
     };
 
     let whole = {
-        let mut r = TextReader::new(MAX_ROWS);
+        let mut r = TextReader::new(MAX_SAMPLES);
         r.feed(text).and_then(|()| r.finish())
     };
     let chunked = {
-        let mut r = TextReader::new(MAX_ROWS);
+        let mut r = TextReader::new(MAX_SAMPLES);
         chunks(text, *split)
             .into_iter()
             .try_for_each(|c| r.feed(c))
@@ -86,18 +86,14 @@ fuzz_target!(|data: &[u8]| {
 
     let Ok(table) = whole else { return };
     let opts = options(*opt);
-    if common::gates_on()
-        && table.columns.len() > 1
-        && common::resamples_hugely(&table.columns[0], opts.spacing_m)
-    {
-        return; // known bug 1: unbounded resampling
-    }
-    let Ok(profile) = table_to_profile(table, &opts, MAX_ROWS) else {
+    let Ok(profile) = table_to_profile(table, &opts, MAX_SAMPLES) else {
         return;
     };
-    if profile.samples() > MAX_ANALYSED {
-        return;
-    }
+    assert!(
+        profile.samples() <= MAX_SAMPLES,
+        "{} samples per track",
+        profile.samples()
+    );
     if let Ok(report) = run_analysis(&profile, &AnalysisSettings::default()) {
         if let Err(e) = common::check_report(&report) {
             panic!("non-finite output: {e}");

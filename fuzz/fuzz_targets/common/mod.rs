@@ -252,35 +252,13 @@ pub fn check_json_nulls(v: &Value, path: &str, nullable: &[&str]) -> Check {
     }
 }
 
-/// Known bugs the targets step around so that a run can find the next one (each has an ignored
-/// regression test in tests/properties.rs). `RIDESPEC_FUZZ_NO_GATES=1` turns the gates off; once a
-/// bug is fixed its gate goes.
+/// Whether to step around known bugs, so that a run can find the next one: a target skips an
+/// input that would hit one (each has an ignored regression test in tests/properties.rs) while
+/// this is true. `RIDESPEC_FUZZ_NO_GATES=1` turns the gates off; once a bug is fixed its gate goes.
+/// No bug is gated today.
 pub fn gates_on() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("RIDESPEC_FUZZ_NO_GATES").is_none())
-}
-
-/// Known bug 1: `Profile::from_stations` resamples to span / dx + 1 samples per track, bounded
-/// (since f62ce5c) at 20 M per track but not by the caller's `max_samples` nor by the number of
-/// tracks, so a few irregular stations far apart (or a tiny `spacing_m`) still allocate
-/// gigabytes. The samples the resampling would make, as `from_stations` computes them (for
-/// strictly increasing stations).
-pub fn resampled_samples(stations: &[f64], spacing_m: Option<f64>) -> f64 {
-    if stations.len() < 2 {
-        return 0.0;
-    }
-    let span = stations[stations.len() - 1] - stations[0];
-    let dx = spacing_m.unwrap_or_else(|| {
-        let mut d: Vec<f64> = stations.windows(2).map(|w| w[1] - w[0]).collect();
-        d.sort_by(f64::total_cmp);
-        let mid = d.len() / 2;
-        if d.len() % 2 == 1 {
-            d[mid]
-        } else {
-            0.5 * (d[mid - 1] + d[mid])
-        }
-    });
-    span / dx
 }
 
 /// A `responses` array as JSON (`POST /v1/vehicle/response`'s, or a report's): beyond the nulls
@@ -333,11 +311,4 @@ pub fn check_responses_json(responses: &Value) -> Check {
         }
     }
     Ok(())
-}
-
-/// Known bug 1's gate: whether `stations` would resample to more than a million samples (or to a
-/// count that is not even a number).
-pub fn resamples_hugely(stations: &[f64], spacing_m: Option<f64>) -> bool {
-    let samples = resampled_samples(stations, spacing_m);
-    samples.is_nan() || samples > 1e6
 }
