@@ -341,4 +341,50 @@ async fn bodies_and_profiles_over_the_limits_are_413() {
         .await
         .problem(413);
     assert_eq!(p["field"], "profile");
+
+    // Few rows, resampled to more than the limit: refused before the resampling, naming the
+    // spacing as each body form does.
+    let stations = [0.0, 0.0625, 0.1875, 100.0];
+    let rows: String = stations.iter().map(|x| format!("{x},0,0\n")).collect();
+    let detail = |field: &str| {
+        format!(
+            "{field}: resampling 100 m at 0.1 m makes 1001 samples per track, at most 500 \
+             (RIDESPEC_MAX_SAMPLES)"
+        )
+    };
+    let p = app
+        .post("/v1/analyses?spacing_m=0.1", "text/csv", rows.clone())
+        .await
+        .problem(413);
+    assert_eq!(p["type"], "urn:ridespec:problem:too-many-samples");
+    assert_eq!(p["field"], "spacing_m");
+    assert_eq!(p["value"], "0.1");
+    assert_eq!(p["detail"], detail("spacing_m"));
+    let (ct, body) = multipart(&[("profile", Some("p.csv"), rows.as_bytes())]);
+    let p = app
+        .post("/v1/analyses?spacing_m=0.1", &ct, body)
+        .await
+        .problem(413);
+    assert_eq!(p["detail"], detail("spacing_m"));
+    let p = app
+        .post_json(
+            "/v1/analyses",
+            &json!({"profile": {"tracks": [[0, 0, 0, 0], [0, 0, 0, 0]],
+                                "stations_m": stations, "spacing_m": 0.1}}),
+        )
+        .await
+        .problem(413);
+    assert_eq!(p["type"], "urn:ridespec:problem:too-many-samples");
+    assert_eq!(p["field"], "profile.spacing_m");
+    assert_eq!(p["detail"], detail("profile.spacing_m"));
+    // At the stations' median spacing (0.125 m here), said so.
+    let p = app
+        .post("/v1/analyses", "text/csv", rows)
+        .await
+        .problem(413);
+    assert_eq!(
+        p["detail"],
+        "spacing_m: resampling 100 m at 0.125 m (the stations' median spacing) makes 801 samples \
+         per track, at most 500 (RIDESPEC_MAX_SAMPLES)"
+    );
 }

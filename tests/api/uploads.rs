@@ -267,6 +267,33 @@ async fn the_cli_prints_what_the_api_returns() {
     assert_eq!(cli["iri"]["segments"].as_array().unwrap().len(), 11);
 }
 
+#[test]
+fn the_cli_holds_a_resampling_to_max_samples() {
+    let file = std::env::temp_dir().join(format!(
+        "ridespec-cli-resampling-{}.csv",
+        std::process::id()
+    ));
+    std::fs::write(&file, "0 0\n0.1 0\n0.3 0\n100 0\n").unwrap();
+    let args = AnalyzeArgs {
+        file: file.clone(),
+        spacing_m: Some(0.1),
+        units: None,
+        speeds_kmh: None,
+        vehicle: None,
+        iri_segment_m: None,
+        psd_segment_m: None,
+        max_samples: 500,
+        pretty: false,
+    };
+    let e = ridespec::cli::analyze(&args, &mut Vec::new()).unwrap_err();
+    std::fs::remove_file(&file).unwrap();
+    assert_eq!(
+        e.to_string(),
+        "spacing_m: resampling 100 m at 0.1 m makes 1001 samples per track, at most 500 \
+         (--max-samples)"
+    );
+}
+
 #[tokio::test]
 async fn a_coarse_spacing_gets_the_minimum_segment_not_a_panic() {
     // At 10 m the 91 m rule alone would ask for a 16-sample-or-less segment; the minimum (16) holds.
