@@ -798,15 +798,11 @@ fn a_tiny_median_spacing_is_refused_not_overflowed() {
     }
 }
 
-/// Known bug 2: `MAX_LINE_BYTES` is enforced only on the carry between two chunks
-/// (`TextReader::check_carry`), never on a whole line: a line longer than it is taken when it sits
-/// inside one chunk, or when its newline arrives before the carry has grown past the limit, and
-/// refused otherwise. What an upload reads as depends on how the network split it.
-///
-/// Fix (src/formats/mod.rs, `TextReader::line`): right after `self.line += 1;`, refuse
-/// `text.len() > MAX_LINE_BYTES` with the error `check_carry` gives — field `line {self.line}`,
-/// value `String::from_utf8_lossy(&text[..64])`, message `is longer than {MAX_LINE_BYTES} bytes` —
-/// so that a line is refused by its length alone, however it arrived.
+/// Known bug 2 (fixed in f62ce5c): `MAX_LINE_BYTES` was enforced only on the carry between two
+/// chunks (`TextReader::check_carry`), never on a whole line: a line longer than it was taken when
+/// it sat inside one chunk, or when its newline arrived before the carry had grown past the limit,
+/// and refused otherwise, so what an upload read as depended on how the network split it.
+/// `TextReader::line` now refuses a line by its length alone, however it arrived.
 #[test]
 fn a_long_line_is_refused_whatever_the_chunking() {
     let mut text = b"0 1\n1 2\n".to_vec();
