@@ -288,8 +288,10 @@ fn parse_number(s: &[u8]) -> Option<(f64, usize)> {
             _ => None,
         };
     }
-    let v = mantissa as f64 / POW10[fraction];
-    Some((if negative { -v } else { v }, i))
+    // Below 2^53, so exact as i64 and as f64 (i64 converts in one instruction, u64 does not on
+    // x86-64); the sign is set after the division so that "-0" stays -0.0.
+    let v = (mantissa as i64) as f64 / POW10[fraction];
+    Some((f64::from_bits(v.to_bits() | (u64::from(negative) << 63)), i))
 }
 
 /// Blanks between fields: spaces, tabs and the CR of a CRLF line end.
