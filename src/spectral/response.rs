@@ -263,11 +263,44 @@ pub fn interpolate_psd(psd: &RoadPsd, n: f64) -> Option<f64> {
     let df = bins[1] - bins[0];
     let j = ((n / df).floor() as usize).clamp(first, last - 1);
     let (n0, n1, g0, g1) = (bins[j], bins[j + 1], psd.gd_m3[j], psd.gd_m3[j + 1]);
+    Some(log_log(n, (n0, g0), (n1, g1)))
+}
+
+/// `g` at `n` on the straight line through two points in log-log axes (a power law between
+/// them); linear where a value is zero. Differences of logs, not logs of ratios: `g1 / g0`
+/// overflows when `g0` is subnormal.
+fn log_log(n: f64, (n0, g0): (f64, f64), (n1, g1): (f64, f64)) -> f64 {
     if g0 > 0.0 && g1 > 0.0 {
-        let t = (n / n0).ln() / (n1 / n0).ln();
-        Some((g0.ln() + t * (g1 / g0).ln()).exp())
+        let t = (n.ln() - n0.ln()) / (n1.ln() - n0.ln());
+        (g0.ln() + t * (g1.ln() - g0.ln())).exp()
     } else {
-        Some(g0 + (n - n0) / (n1 - n0) * (g1 - g0))
+        g0 + (n - n0) / (n1 - n0) * (g1 - g0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::log_log;
+
+    #[test]
+    fn log_log_interpolation_follows_a_power_law_even_from_subnormal_values() {
+        // g = 1e-6 n^-2 is a straight line in log-log axes: exact at any n between the points.
+        let g = |n: f64| 1e-6 * n.powi(-2);
+        for n in [0.11, 0.15, 0.2] {
+            let got = log_log(n, (0.1, g(0.1)), (0.2, g(0.2)));
+            assert!((got / g(n) - 1.0).abs() < 1e-12, "{n}: {got} vs {}", g(n));
+        }
+        // From a subnormal value to a normal one, g1 / g0 would overflow to inf.
+        let (g0, g1): (f64, f64) = (1e-310, 1.0);
+        assert!((g1 / g0).is_infinite());
+        let at_n0 = log_log(0.1, (0.1, g0), (0.2, g1));
+        assert!((at_n0 / g0 - 1.0).abs() < 1e-6, "{at_n0}");
+        let mid = log_log(0.15, (0.1, g0), (0.2, g1));
+        let t = (0.15f64.ln() - 0.1f64.ln()) / (0.2f64.ln() - 0.1f64.ln());
+        let expected = 10f64.powf(-310.0 + t * 310.0);
+        assert!(mid.is_finite() && (mid / expected - 1.0).abs() < 1e-6, "{mid} vs {expected}");
+        // A zero ends the log axis: linear.
+        assert!((log_log(0.15, (0.1, 0.0), (0.2, 2.0)) - 1.0).abs() < 1e-12);
     }
 }
 
