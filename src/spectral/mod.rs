@@ -47,9 +47,20 @@ impl InvalidInput {
     pub fn new(field: impl Into<String>, value: impl Display, message: impl Into<String>) -> Self {
         Self {
             field: field.into(),
-            value: excerpt(&value.to_string()),
+            value: excerpt(&readable(value.to_string())),
             message: message.into(),
         }
+    }
+}
+
+/// A number written out at length (`f64`'s `Display` never uses an exponent, so 1e300 is 301
+/// digits and 1e-300 starts with 300 zeros) in the shortest exponent form that reads back as the
+/// same value; anything else as it is.
+fn readable(s: String) -> String {
+    const LONG: usize = 20;
+    match s.parse::<f64>() {
+        Ok(x) if s.len() > LONG && x.is_finite() => format!("{x:e}"),
+        _ => s,
     }
 }
 
@@ -69,5 +80,28 @@ pub(crate) fn positive(field: &str, x: f64) -> Result<f64, InvalidInput> {
         Err(InvalidInput::new(field, x, "must be greater than zero"))
     } else {
         Ok(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::InvalidInput;
+
+    #[test]
+    fn extreme_numbers_are_named_as_sent_not_cut_to_a_misleading_excerpt() {
+        let value = |v: f64| InvalidInput::new("x", v, "m").value;
+        assert_eq!(value(1e300), "1e300");
+        assert_eq!(value(1e-300), "1e-300");
+        assert_eq!(value(-2.5e-310), "-2.5e-310");
+        assert_eq!(value(123456789.125), "123456789.125");
+        assert_eq!(value(0.25), "0.25");
+        assert_eq!(value(-0.0001), "-0.0001");
+        // Every rewritten value reads back as the number it names.
+        for v in [1e300, 1e-300, 6.02214076e23, 1.7976931348623157e308, 5e-324] {
+            assert_eq!(value(v).parse::<f64>().unwrap(), v);
+        }
+        assert_eq!(InvalidInput::new("x", "abc", "m").value, "abc");
+        let long = "x".repeat(100);
+        assert_eq!(InvalidInput::new("x", &long, "m").value.chars().count(), 65);
     }
 }
