@@ -3,9 +3,9 @@
 use super::body::{media_type, parse_json, read_limited, stream_text, MediaType};
 use super::error::{AppError, Problem};
 use super::{json_bytes, AppState};
-use crate::formats::{table_to_profile, TextReader};
+use crate::formats::{table_to_profile, Table, TableOptions, TextReader};
 use crate::request::{run_analysis, AnalysisRequest, AnalysisSettings, UploadQuery};
-use crate::spectral::{Profile, Report};
+use crate::spectral::Report;
 use axum::extract::{FromRequest, Multipart, Request, State};
 use axum::response::Response;
 use utoipa::ToSchema;
@@ -63,13 +63,46 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
     let limit = state.limits.body_limit_bytes;
     let max_samples = state.limits.max_samples;
     let query: UploadQuery = parse_query(req.uri().query())?;
-    let (profile, settings) = match media_type(req.headers()) {
+    // Reading the body is I/O and stays here (text is parsed as it streams, 64 KiB at a time);
+    // what costs CPU in proportion to the whole upload — parsing a JSON body, resampling — runs
+    // with the analysis on the blocking pool, so a large request never stalls the runtime.
+    let upload = match media_type(req.headers()) {
         MediaType::Json => {
             if query != UploadQuery::default() {
                 return Err(query_not_for_json());
             }
             let (parts, body) = req.into_parts();
-            let bytes = read_limited(&parts.headers, body, limit).await?;
+            Upload::Json(read_limited(&parts.headers, body, limit).await?)
+        }
+        MediaType::Text => {
+            let settings = query.settings()?;
+            let (parts, body) = req.into_parts();
+            let mut reader = TextReader::new(max_samples);
+            stream_text(&parts.headers, body, limit, &mut reader).await?;
+            Upload::Table(reader.finish()?, query.table_options(), Box::new(settings))
+        }
+        MediaType::Multipart => read_multipart(&state, req, &query).await?,
+        MediaType::Missing => return Err(AppError::UnsupportedMediaType("(none)".into())),
+        MediaType::Other(t) => return Err(AppError::UnsupportedMediaType(t)),
+    };
+    let (body, samples) = state
+        .compute
+        .run(&admission, move || analyse_to_json(upload, max_samples))
+        .await??;
+    metrics::counter!("ridespec_samples_analysed_total").increment(samples as u64);
+    Ok(json_bytes(body))
+}
+
+/// An upload read off the wire, not yet a profile.
+enum Upload {
+    Json(axum::body::Bytes),
+    Table(Table, TableOptions, Box<AnalysisSettings>),
+}
+
+/// The profile, its report as JSON, and the samples analysed (all tracks).
+fn analyse_to_json(upload: Upload, max_samples: usize) -> Result<(Vec<u8>, usize), AppError> {
+    let (profile, settings) = match upload {
+        Upload::Json(bytes) => {
             let request: AnalysisRequest = parse_json(&bytes)?;
             drop(bytes);
             if request.profile.samples() > max_samples {
@@ -78,19 +111,9 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
             let (profile, settings) = request.split();
             (profile.into_profile(max_samples)?, settings)
         }
-        MediaType::Text => {
-            let settings = query.settings()?;
-            let (parts, body) = req.into_parts();
-            let mut reader = TextReader::new(max_samples);
-            stream_text(&parts.headers, body, limit, &mut reader).await?;
-            (
-                table_to_profile(reader.finish()?, &query.table_options(), max_samples)?,
-                settings,
-            )
+        Upload::Table(table, options, settings) => {
+            (table_to_profile(table, &options, max_samples)?, *settings)
         }
-        MediaType::Multipart => read_multipart(&state, req, &query).await?,
-        MediaType::Missing => return Err(AppError::UnsupportedMediaType("(none)".into())),
-        MediaType::Other(t) => return Err(AppError::UnsupportedMediaType(t)),
     };
     // The limit holds for the profile analysed, resampled or not, not only for the rows read
     // (a resampling is held to it before it allocates, in `Profile::from_stations`).
@@ -98,17 +121,9 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
         return Err(AppError::TooManySamples { limit: max_samples });
     }
     let samples = profile.samples() * profile.tracks().len();
-    let body = state
-        .compute
-        .run(&admission, move || analyse_to_json(&profile, &settings))
-        .await??;
-    metrics::counter!("ridespec_samples_analysed_total").increment(samples as u64);
-    Ok(json_bytes(body))
-}
-
-fn analyse_to_json(profile: &Profile, settings: &AnalysisSettings) -> Result<Vec<u8>, AppError> {
-    let report = run_analysis(profile, settings)?;
-    serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))
+    let report = run_analysis(&profile, &settings)?;
+    let json = serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))?;
+    Ok((json, samples))
 }
 
 fn query_not_for_json() -> AppError {
@@ -133,7 +148,7 @@ async fn read_multipart(
     state: &AppState,
     req: Request,
     query: &UploadQuery,
-) -> Result<(Profile, AnalysisSettings), AppError> {
+) -> Result<Upload, AppError> {
     let limit = state.limits.body_limit_bytes;
     super::body::check_declared_length(req.headers(), limit)?;
     let multipart_error = |e: axum::extract::multipart::MultipartError| {
@@ -189,9 +204,9 @@ async fn read_multipart(
         Some(o) => o,
         None => query.settings()?,
     };
-    let max_samples = state.limits.max_samples;
-    Ok((
-        table_to_profile(table, &query.table_options(), max_samples)?,
-        settings,
+    Ok(Upload::Table(
+        table,
+        query.table_options(),
+        Box::new(settings),
     ))
 }

@@ -278,32 +278,6 @@ fn log_log(n: f64, (n0, g0): (f64, f64), (n1, g1): (f64, f64)) -> f64 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::log_log;
-
-    #[test]
-    fn log_log_interpolation_follows_a_power_law_even_from_subnormal_values() {
-        // g = 1e-6 n^-2 is a straight line in log-log axes: exact at any n between the points.
-        let g = |n: f64| 1e-6 * n.powi(-2);
-        for n in [0.11, 0.15, 0.2] {
-            let got = log_log(n, (0.1, g(0.1)), (0.2, g(0.2)));
-            assert!((got / g(n) - 1.0).abs() < 1e-12, "{n}: {got} vs {}", g(n));
-        }
-        // From a subnormal value to a normal one, g1 / g0 would overflow to inf.
-        let (g0, g1): (f64, f64) = (1e-310, 1.0);
-        assert!((g1 / g0).is_infinite());
-        let at_n0 = log_log(0.1, (0.1, g0), (0.2, g1));
-        assert!((at_n0 / g0 - 1.0).abs() < 1e-6, "{at_n0}");
-        let mid = log_log(0.15, (0.1, g0), (0.2, g1));
-        let t = (0.15f64.ln() - 0.1f64.ln()) / (0.2f64.ln() - 0.1f64.ln());
-        let expected = 10f64.powf(-310.0 + t * 310.0);
-        assert!(mid.is_finite() && (mid / expected - 1.0).abs() < 1e-6, "{mid} vs {expected}");
-        // A zero ends the log axis: linear.
-        assert!((log_log(0.15, (0.1, 0.0), (0.2, 2.0)) - 1.0).abs() < 1e-12);
-    }
-}
-
 /// The response at one speed on the given frequencies.
 pub fn speed_response(v: &Vehicle, speed_kmh: f64, freqs: &[f64], road: &Road) -> SpeedResponse {
     let speed_mps = speed_kmh / 3.6;
@@ -379,4 +353,33 @@ pub fn responses(
         .iter()
         .map(|&s| speed_response(v, s, &freqs, road))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::log_log;
+
+    #[test]
+    fn log_log_interpolation_follows_a_power_law_even_from_subnormal_values() {
+        // g = 1e-6 n^-2 is a straight line in log-log axes: exact at any n between the points.
+        let g = |n: f64| 1e-6 * n.powi(-2);
+        for n in [0.11, 0.15, 0.2] {
+            let got = log_log(n, (0.1, g(0.1)), (0.2, g(0.2)));
+            assert!((got / g(n) - 1.0).abs() < 1e-12, "{n}: {got} vs {}", g(n));
+        }
+        // From a subnormal value to a normal one, g1 / g0 would overflow to inf.
+        let (g0, g1): (f64, f64) = (1e-310, 1.0);
+        assert!((g1 / g0).is_infinite());
+        let at_n0 = log_log(0.1, (0.1, g0), (0.2, g1));
+        assert!((at_n0 / g0 - 1.0).abs() < 1e-6, "{at_n0}");
+        let mid = log_log(0.15, (0.1, g0), (0.2, g1));
+        let t = (0.15f64.ln() - 0.1f64.ln()) / (0.2f64.ln() - 0.1f64.ln());
+        let expected = 10f64.powf(-310.0 + t * 310.0);
+        assert!(
+            mid.is_finite() && (mid / expected - 1.0).abs() < 1e-6,
+            "{mid} vs {expected}"
+        );
+        // A zero ends the log axis: linear.
+        assert!((log_log(0.15, (0.1, 0.0), (0.2, 2.0)) - 1.0).abs() < 1e-12);
+    }
 }
