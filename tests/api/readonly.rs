@@ -18,55 +18,43 @@ exec "$@""#;
 /// cannot make mount namespaces (then the test says so and checks nothing).
 fn read_only_root() -> Option<Vec<String>> {
     let uid = String::from_utf8(Command::new("id").arg("-u").output().ok()?.stdout).ok()?;
-    let candidates: Vec<Vec<&str>> = if uid.trim() == "0" {
-        // As root: a mount namespace only, then the container's user.
-        vec![vec![
-            "unshare",
-            "--mount",
-            "--propagation",
-            "private",
-            "sh",
-            "-c",
-            READ_ONLY_THEN_EXEC,
-            "sh",
+    let root = uid.trim() == "0";
+    // As root: a mount namespace only, then the container's user; otherwise a user namespace
+    // too (mapped to root inside, so the remount is allowed), keeping this user.
+    let mut prefix = vec!["unshare"];
+    if !root {
+        prefix.push("--map-root-user");
+    }
+    prefix.extend(["--mount", "--propagation", "private"]);
+    prefix.extend(["sh", "-c", READ_ONLY_THEN_EXEC, "sh"]);
+    if root {
+        prefix.extend([
             "setpriv",
             "--reuid",
             "10001",
             "--regid",
             "10001",
             "--clear-groups",
-        ]]
-    } else {
-        vec![vec![
-            "unshare",
-            "--map-root-user",
-            "--mount",
-            "--propagation",
-            "private",
-            "sh",
-            "-c",
-            READ_ONLY_THEN_EXEC,
-            "sh",
-        ]]
-    };
-    for prefix in candidates {
-        let probe = Command::new(prefix[0])
-            .args(&prefix[1..])
-            .arg("true")
-            .output()
-            .ok()?;
-        match probe.status.code() {
-            Some(0) => return Some(prefix.iter().map(|s| s.to_string()).collect()),
-            // The remount took but writes still succeed: the premise is wrong, fail loudly.
-            Some(91) => panic!("/ remounted read-only still accepts writes"),
-            _ => eprintln!(
+        ]);
+    }
+    let probe = Command::new(prefix[0])
+        .args(&prefix[1..])
+        .arg("true")
+        .output()
+        .ok()?;
+    match probe.status.code() {
+        Some(0) => Some(prefix.iter().map(|s| s.to_string()).collect()),
+        // The remount took but writes still succeed: the premise is wrong, fail loudly.
+        Some(91) => panic!("/ remounted read-only still accepts writes"),
+        _ => {
+            eprintln!(
                 "cannot make a read-only mount namespace here ({}): {}",
                 probe.status,
                 String::from_utf8_lossy(&probe.stderr).trim()
-            ),
+            );
+            None
         }
     }
-    None
 }
 
 /// The binary and the WTP-46 bump profile copied to a world-readable directory, so the
