@@ -73,6 +73,33 @@ fn post_head(path: &str, ct: &str, len: Option<usize>) -> String {
     format!("POST {path} HTTP/1.1\r\nhost: test\r\ncontent-type: {ct}\r\n{length}connection: close\r\n\r\n")
 }
 
+/// A server with one worker and no queue, and a client halfway through a 2000-sample upload that
+/// holds its only admission slot; also the complete request the holder is sending.
+async fn start_with_the_slot_held() -> (Server, TcpStream, Vec<u8>) {
+    let server = start(Settings {
+        workers: 1,
+        queue: 0,
+        ..Settings::default()
+    })
+    .await;
+    let body = csv(2_000);
+    let head = post_head(
+        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
+        "text/csv",
+        Some(body.len()),
+    );
+    let mut holder = TcpStream::connect(server.addr).await.unwrap();
+    holder.write_all(head.as_bytes()).await.unwrap();
+    holder
+        .write_all(&body.as_bytes()[..body.len() / 2])
+        .await
+        .unwrap();
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let mut full = head.into_bytes();
+    full.extend_from_slice(body.as_bytes());
+    (server, holder, full)
+}
+
 #[tokio::test]
 async fn body_limit_holds_for_declared_and_streamed_bodies() {
     let server = start(Settings {
@@ -111,27 +138,8 @@ async fn body_limit_holds_for_declared_and_streamed_bodies() {
 
 #[tokio::test]
 async fn saturation_is_503_with_retry_after_and_a_dropped_client_frees_its_slot() {
-    let server = start(Settings {
-        workers: 1,
-        queue: 0,
-        ..Settings::default()
-    })
-    .await;
-    let body = csv(2_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
     // A client that sends half its body holds the only slot.
-    let mut slow = TcpStream::connect(server.addr).await.unwrap();
-    slow.write_all(head.as_bytes()).await.unwrap();
-    slow.write_all(&body.as_bytes()[..body.len() / 2])
-        .await
-        .unwrap();
-    tokio::time::sleep(Duration::from_millis(200)).await;
-    let mut full = head.clone().into_bytes();
-    full.extend_from_slice(body.as_bytes());
+    let (server, slow, full) = start_with_the_slot_held().await;
     let answer = exchange(server.addr, &full).await;
     assert_eq!(status_of(&answer), 503, "{answer}");
     assert!(
@@ -512,26 +520,9 @@ async fn the_drain_timeout_bounds_shutdown_when_a_client_never_finishes() {
 
 #[tokio::test]
 async fn a_request_refused_before_its_body_is_read_gets_its_answer_and_connection_close() {
-    let server = start(Settings {
-        workers: 1,
-        queue: 0,
-        ..Settings::default()
-    })
-    .await;
-    let body = csv(2_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
     // The only slot is held by a client halfway through its body.
-    let mut holder = TcpStream::connect(server.addr).await.unwrap();
-    holder.write_all(head.as_bytes()).await.unwrap();
-    holder
-        .write_all(&body.as_bytes()[..body.len() / 2])
-        .await
-        .unwrap();
-    tokio::time::sleep(Duration::from_millis(200)).await;
+    let (server, holder, _) = start_with_the_slot_held().await;
+    let body = csv(2_000);
 
     // A keep-alive client with a 2 MB body is refused at admission, before its body is read. The
     // server reads and discards the body (rather than closing on it, which would reset the
