@@ -119,7 +119,8 @@ fn bench_report(c: &mut Criterion) {
         .sampling_mode(SamplingMode::Flat);
     let vehicle = Vehicle::default();
     let options = AnalysisOptions::default();
-    for samples in [10_000, 100_000, 2_000_000] {
+    // Up to the service's default sample limit, 20 M (1000 km at 0.05 m).
+    for samples in [10_000, 100_000, 2_000_000, 20_000_000] {
         let p = Profile::uniform(vec![profile(samples)], DX, 0.0, Units::M).unwrap();
         g.throughput(Throughput::Elements(samples as u64));
         g.bench_with_input(BenchmarkId::new("analyze", samples), &p, |b, p| {
