@@ -73,6 +73,37 @@ fn post_head(path: &str, ct: &str, len: Option<usize>) -> String {
     format!("POST {path} HTTP/1.1\r\nhost: test\r\ncontent-type: {ct}\r\n{length}connection: close\r\n\r\n")
 }
 
+/// An analysis upload of a `samples`-sample profile as text/csv, its length declared.
+struct Upload {
+    head: String,
+    body: String,
+}
+
+impl Upload {
+    fn new(samples: usize) -> Self {
+        let body = csv(samples);
+        let head = post_head(
+            "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
+            "text/csv",
+            Some(body.len()),
+        );
+        Self { head, body }
+    }
+
+    /// A client that has sent the head and the first `sent` bytes of the body.
+    async fn begin(&self, addr: std::net::SocketAddr, sent: usize) -> TcpStream {
+        let mut s = TcpStream::connect(addr).await.unwrap();
+        s.write_all(self.head.as_bytes()).await.unwrap();
+        s.write_all(&self.body.as_bytes()[..sent]).await.unwrap();
+        s
+    }
+
+    /// The whole request.
+    fn bytes(&self) -> Vec<u8> {
+        [self.head.as_bytes(), self.body.as_bytes()].concat()
+    }
+}
+
 /// A server with one worker and no queue, and a client halfway through a 2000-sample upload that
 /// holds its only admission slot; also the complete request the holder is sending.
 async fn start_with_the_slot_held() -> (Server, TcpStream, Vec<u8>) {
@@ -82,22 +113,10 @@ async fn start_with_the_slot_held() -> (Server, TcpStream, Vec<u8>) {
         ..Settings::default()
     })
     .await;
-    let body = csv(2_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
-    let mut holder = TcpStream::connect(server.addr).await.unwrap();
-    holder.write_all(head.as_bytes()).await.unwrap();
-    holder
-        .write_all(&body.as_bytes()[..body.len() / 2])
-        .await
-        .unwrap();
+    let upload = Upload::new(2_000);
+    let holder = upload.begin(server.addr, upload.body.len() / 2).await;
     tokio::time::sleep(Duration::from_millis(200)).await;
-    let mut full = head.into_bytes();
-    full.extend_from_slice(body.as_bytes());
-    (server, holder, full)
+    (server, holder, upload.bytes())
 }
 
 #[tokio::test]
@@ -162,15 +181,9 @@ async fn saturation_is_503_with_retry_after_and_a_dropped_client_frees_its_slot(
 #[tokio::test]
 async fn sigterm_lets_in_flight_requests_finish_and_refuses_new_connections() {
     let mut server = start(Settings::default()).await;
-    let body = csv(4_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
-    let mut in_flight = TcpStream::connect(server.addr).await.unwrap();
-    in_flight.write_all(head.as_bytes()).await.unwrap();
-    in_flight.write_all(&body.as_bytes()[..100]).await.unwrap();
+    let upload = Upload::new(4_000);
+    let body = &upload.body;
+    let mut in_flight = upload.begin(server.addr, 100).await;
     tokio::time::sleep(Duration::from_millis(200)).await;
 
     server.stop.take().unwrap().send(()).unwrap();
@@ -312,12 +325,7 @@ async fn a_trickled_body_times_out_503_and_frees_its_admission_slot() {
         ..Settings::default()
     })
     .await;
-    let body = csv(2_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
+    let Upload { head, body } = Upload::new(2_000);
     let started = Instant::now();
     let slow = TcpStream::connect(server.addr).await.unwrap();
     let (mut rx, mut tx) = slow.into_split();
@@ -395,21 +403,12 @@ async fn sigterm_under_load_drains_then_finishes_every_in_flight_request() {
         drain_timeout,
     )
     .await;
-    let body = csv(4_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
+    let upload = Upload::new(4_000);
+    let body = &upload.body;
     // Six requests in flight: admitted, their bodies half sent.
     let mut in_flight = Vec::new();
     for _ in 0..6 {
-        let mut s = TcpStream::connect(server.addr).await.unwrap();
-        s.write_all(head.as_bytes()).await.unwrap();
-        s.write_all(&body.as_bytes()[..body.len() / 2])
-            .await
-            .unwrap();
-        in_flight.push(s);
+        in_flight.push(upload.begin(server.addr, body.len() / 2).await);
     }
     tokio::time::sleep(Duration::from_millis(200)).await;
 
@@ -491,15 +490,7 @@ async fn sigterm_under_load_drains_then_finishes_every_in_flight_request() {
 async fn the_drain_timeout_bounds_shutdown_when_a_client_never_finishes() {
     let drain_timeout = Duration::from_millis(500);
     let mut server = start_with(Settings::default(), drain_timeout).await;
-    let body = csv(2_000);
-    let head = post_head(
-        "/v1/analyses?spacing_m=0.1&speeds_kmh=80",
-        "text/csv",
-        Some(body.len()),
-    );
-    let mut stuck = TcpStream::connect(server.addr).await.unwrap();
-    stuck.write_all(head.as_bytes()).await.unwrap();
-    stuck.write_all(&body.as_bytes()[..100]).await.unwrap();
+    let mut stuck = Upload::new(2_000).begin(server.addr, 100).await;
     tokio::time::sleep(Duration::from_millis(200)).await;
 
     let stopped = Instant::now();
