@@ -10,6 +10,8 @@ use axum::extract::State;
 use axum::response::Response;
 use axum::Json;
 use serde::Serialize;
+use std::collections::BTreeMap;
+use utoipa::openapi::{self, ContentBuilder, Ref, RefOr, ResponseBuilder};
 use utoipa::ToSchema;
 
 /// The vehicle as resolved and its modes.
@@ -24,6 +26,34 @@ pub struct ModesResponse {
 pub struct VehicleResponse {
     pub vehicle: Vehicle,
     pub responses: Vec<SpeedResponse>,
+}
+
+/// The problems a JSON `POST /v1/vehicle/*` can answer with, documented once for both.
+struct JsonProblems;
+
+impl utoipa::IntoResponses for JsonProblems {
+    fn responses() -> BTreeMap<String, RefOr<openapi::Response>> {
+        [
+            ("400", "Malformed JSON"),
+            ("401", "Missing or wrong bearer token"),
+            ("413", "Body over the limit"),
+            ("415", "Not JSON"),
+            ("422", "Invalid parameters"),
+            ("503", "Saturated or timed out; see Retry-After"),
+        ]
+        .into_iter()
+        .map(|(status, description)| {
+            let problem = ContentBuilder::new()
+                .schema(Some(Ref::from_schema_name("Problem")))
+                .build();
+            let response = ResponseBuilder::new()
+                .description(description)
+                .content("application/problem+json", problem)
+                .build();
+            (status.to_string(), RefOr::T(response))
+        })
+        .collect()
+    }
 }
 
 /// The vehicle presets; the first is the default.
@@ -42,12 +72,7 @@ pub async fn presets() -> Json<Vec<Preset>> {
         example = json!({"vehicle": {"preset": "barbosa-2011"}})),
     responses(
         (status = 200, description = "The modal table", body = ModesResponse),
-        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "Missing or wrong bearer token", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Body over the limit", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "Not JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "Invalid parameters", body = Problem, content_type = "application/problem+json"),
-        (status = 503, description = "Saturated or timed out; see Retry-After", body = Problem, content_type = "application/problem+json"),
+        JsonProblems,
     ))]
 pub async fn modes(
     State(state): State<AppState>,
@@ -78,12 +103,7 @@ pub async fn modes(
         })),
     responses(
         (status = 200, description = "The response at each speed", body = VehicleResponse),
-        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "Missing or wrong bearer token", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Body over the limit", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "Not JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "Invalid parameters", body = Problem, content_type = "application/problem+json"),
-        (status = 503, description = "Saturated or timed out; see Retry-After", body = Problem, content_type = "application/problem+json"),
+        JsonProblems,
     ))]
 pub async fn response(
     State(state): State<AppState>,
