@@ -53,22 +53,10 @@ fn fixture() -> &'static Fixture {
 }
 
 fn frames(body: &[u8], seed: u8) -> Vec<Result<Bytes, std::io::Error>> {
-    if seed == 0 {
-        return vec![Ok(Bytes::copy_from_slice(body))];
-    }
-    let mut out = Vec::new();
-    let mut state = u32::from(seed).wrapping_mul(2_654_435_761) | 1;
-    let mut rest = body;
-    while !rest.is_empty() {
-        state ^= state << 13;
-        state ^= state >> 17;
-        state ^= state << 5;
-        let n = (1 + state % u32::from(seed)) as usize;
-        let (a, b) = rest.split_at(n.min(rest.len()));
-        out.push(Ok(Bytes::copy_from_slice(a)));
-        rest = b;
-    }
-    out
+    common::chunks(body, seed)
+        .into_iter()
+        .map(|c| Ok(Bytes::copy_from_slice(c)))
+        .collect()
 }
 
 fuzz_target!(|data: &[u8]| {

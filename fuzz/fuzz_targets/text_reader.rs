@@ -47,25 +47,6 @@ fn options(b: u8) -> TableOptions {
     }
 }
 
-fn chunks(text: &[u8], seed: u8) -> Vec<&[u8]> {
-    if seed == 0 {
-        return vec![text];
-    }
-    let mut out = Vec::new();
-    let mut state = u32::from(seed).wrapping_mul(2_654_435_761) | 1;
-    let mut rest = text;
-    while !rest.is_empty() {
-        state ^= state << 13;
-        state ^= state >> 17;
-        state ^= state << 5;
-        let n = (1 + state % u32::from(seed)) as usize;
-        let (a, b) = rest.split_at(n.min(rest.len()));
-        out.push(a);
-        rest = b;
-    }
-    out
-}
-
 fuzz_target!(|data: &[u8]| {
     let [opt, split, text @ ..] = data else {
         return;
@@ -77,7 +58,7 @@ fuzz_target!(|data: &[u8]| {
     };
     let chunked = {
         let mut r = TextReader::new(MAX_SAMPLES);
-        chunks(text, *split)
+        common::chunks(text, *split)
             .into_iter()
             .try_for_each(|c| r.feed(c))
             .and_then(|()| r.finish())

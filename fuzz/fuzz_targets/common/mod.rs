@@ -1,6 +1,6 @@
 //! Finiteness checks shared by the fuzz targets and `tests/properties.rs` (which includes this
 //! file with `#[path]`), so both hold the service to the same rule: every number a response
-//! carries is a finite f64.
+//! carries is a finite f64. Also [`chunks`], how the targets split a body as a network would.
 //!
 //! serde_json writes a NaN or an infinity as `null`, which a client cannot tell from a field that
 //! is legitimately absent, so the check is made twice:
@@ -311,4 +311,25 @@ pub fn check_responses_json(responses: &Value) -> Check {
         }
     }
     Ok(())
+}
+
+/// `bytes` cut into pieces of 1 to `seed` bytes (pseudo-random, from `seed`), as a network might
+/// deliver a body; whole for seed 0.
+pub fn chunks(bytes: &[u8], seed: u8) -> Vec<&[u8]> {
+    if seed == 0 {
+        return vec![bytes];
+    }
+    let mut out = Vec::new();
+    let mut state = u32::from(seed).wrapping_mul(2_654_435_761) | 1;
+    let mut rest = bytes;
+    while !rest.is_empty() {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        let n = (1 + state % u32::from(seed)) as usize;
+        let (a, b) = rest.split_at(n.min(rest.len()));
+        out.push(a);
+        rest = b;
+    }
+    out
 }
