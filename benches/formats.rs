@@ -76,11 +76,11 @@ fn crg(rows: usize, binary: bool) -> Vec<u8> {
 
 /// Read any upload in 64 KiB chunks into a profile (CRG: the three sections).
 fn read_upload_chunked(bytes: &[u8], opts: &UploadOptions) -> ridespec::spectral::Profile {
-    let mut r = UploadReader::new(usize::MAX);
+    let mut r = UploadReader::with_options(usize::MAX, opts.clone()).unwrap();
     for chunk in bytes.chunks(64 * 1024) {
         r.feed(chunk).unwrap();
     }
-    r.finish(opts).unwrap().profile
+    r.finish().unwrap().profile
 }
 
 fn parse(c: &mut Criterion) {

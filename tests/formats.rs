@@ -286,11 +286,7 @@ fn the_content_decides_the_format_in_any_chunking() {
             for chunk in bytes.chunks(size) {
                 r.feed(chunk).unwrap();
             }
-            assert_eq!(
-                r.finish(&UploadOptions::default()).unwrap(),
-                whole,
-                "chunks of {size}"
-            );
+            assert_eq!(r.finish().unwrap(), whole, "chunks of {size}");
         }
     }
 }
@@ -404,5 +400,54 @@ fn malformed_crg_is_refused_naming_the_line_or_the_data() {
     for (t, field) in cases {
         let got = field_of(upload(t.as_bytes(), &UploadOptions::default()).unwrap_err());
         assert!(got.starts_with(field), "{got} vs {field}");
+    }
+}
+
+/// The options of delimited text (`station`, `tracks`, `decimal`, `delimiter`, `missing`) are
+/// refused, naming the option, for files that name their own channels rather than silently
+/// ignored; without them both files read.
+#[test]
+fn text_options_beside_an_erd_or_crg_file_are_refused_naming_the_option() {
+    use ridespec::formats::{ColumnRef, Missing, ReadOptions};
+    let cases: [(&str, ReadOptions); 3] = [
+        (
+            "tracks",
+            ReadOptions {
+                tracks: Some(vec![ColumnRef::Index(2)]),
+                ..ReadOptions::default()
+            },
+        ),
+        (
+            "station",
+            ReadOptions {
+                station: Some(ColumnRef::Index(1)),
+                ..ReadOptions::default()
+            },
+        ),
+        (
+            "missing",
+            ReadOptions {
+                missing: Missing::Interpolate,
+                ..ReadOptions::default()
+            },
+        ),
+    ];
+    for file in [
+        "tests/fixtures/sorel_profile_1_mm.erd",
+        "tests/fixtures/handmade_straight.crg",
+    ] {
+        let bytes = read(file);
+        assert!(upload(&bytes, &UploadOptions::default()).is_ok(), "{file}");
+        for (field, read) in &cases {
+            let options = UploadOptions {
+                read: read.clone(),
+                ..UploadOptions::default()
+            };
+            assert_eq!(
+                field_of(upload(&bytes, &options).unwrap_err()),
+                *field,
+                "{file}"
+            );
+        }
     }
 }

@@ -757,7 +757,7 @@ fn irregular_stations_cannot_ask_for_unbounded_samples() {
         || {
             let table = || Table {
                 columns: vec![vec![0.0, 1.0, 2.0, 3.0], vec![0.0; 4]],
-                header: false,
+                ..Table::default()
             };
             let opts = TableOptions {
                 spacing_m: Some(1e-12),
@@ -970,12 +970,12 @@ fn uploads_cut_or_changed_anywhere_never_panic() {
             bytes[i] = byte;
         }
         let whole = read_upload(&bytes, &options[o], 20_000);
-        let mut r = UploadReader::new(20_000);
+        let mut r = UploadReader::with_options(20_000, options[o].clone()).unwrap();
         let chunked = bytes
             .chunks(chunk)
             .try_for_each(|c| r.feed(c))
             .map_err(Into::into)
-            .and_then(|()| r.finish(&options[o]));
+            .and_then(|()| r.finish());
         prop_assert_eq!(whole, chunked);
     });
 }

@@ -4,7 +4,8 @@
 //!
 //! Input layout (so that a seed is a profile file with two bytes in front):
 //! * byte 0: the options — bits 0-1 `crg_v_m` (none, [0], [-0.75, 0.75], [0.3]), bit 2 units mm,
-//!   bit 3 distance units ft, bits 4-5 spacing for one-column text (none, 0.25, 0.01, 1);
+//!   bit 3 distance units ft, bits 4-5 spacing for one-column text (none, 0.25, 0.01, 1), bit 6
+//!   `missing=interpolate` (a text option, refused for ERD and OpenCRG);
 //! * byte 1: the chunking: 0 = one piece, else a seed for chunk lengths 1..=byte1;
 //! * the rest: the upload.
 //!
@@ -19,7 +20,7 @@ mod common;
 
 use libfuzzer_sys::fuzz_target;
 use ridespec::formats::upload::{UploadOptions, UploadReader};
-use ridespec::formats::TableOptions;
+use ridespec::formats::{Missing, ReadOptions, TableOptions};
 use ridespec::request::{AnalysisInputs, QueryOptions};
 use ridespec::spectral::{DistanceUnits, Units};
 
@@ -44,6 +45,14 @@ fn options(b: u8) -> UploadOptions {
             2 => Some(vec![-0.75, 0.75]),
             _ => Some(vec![0.3]),
         },
+        read: ReadOptions {
+            missing: if b & 64 == 0 {
+                Missing::Error
+            } else {
+                Missing::Interpolate
+            },
+            ..ReadOptions::default()
+        },
     }
 }
 
@@ -53,18 +62,16 @@ fuzz_target!(|data: &[u8]| {
     };
     let opts = options(*opt);
     let whole = {
-        let mut r = UploadReader::new(MAX_SAMPLES);
-        r.feed(body)
-            .map_err(Into::into)
-            .and_then(|()| r.finish(&opts))
+        let mut r = UploadReader::with_options(MAX_SAMPLES, opts.clone()).expect("default reading");
+        r.feed(body).map_err(Into::into).and_then(|()| r.finish())
     };
     let chunked = {
-        let mut r = UploadReader::new(MAX_SAMPLES);
+        let mut r = UploadReader::with_options(MAX_SAMPLES, opts.clone()).expect("default reading");
         common::chunks(body, *split)
             .into_iter()
             .try_for_each(|c| r.feed(c))
             .map_err(Into::into)
-            .and_then(|()| r.finish(&opts))
+            .and_then(|()| r.finish())
     };
     assert_eq!(whole, chunked, "chunking changed the result");
     let Ok(upload) = whole else { return };
@@ -78,9 +85,10 @@ fuzz_target!(|data: &[u8]| {
     let query = QueryOptions {
         table: opts.table,
         crg_v_m: opts.crg_v_m.clone(),
+        read: opts.read.clone(),
         ..QueryOptions::default()
     };
-    let mut r = UploadReader::new(MAX_SAMPLES);
+    let mut r = UploadReader::with_options(MAX_SAMPLES, query.upload_options()).expect("as above");
     r.feed(body).expect("fed whole above");
     let Ok(inputs) = AnalysisInputs::from_upload(r, None, &query, MAX_SAMPLES) else {
         return;

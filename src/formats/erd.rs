@@ -327,7 +327,7 @@ impl ErdReader {
             if p == text.len() {
                 break;
             }
-            let Some((v, n)) = parse_number(&text[p..]) else {
+            let Some((v, n)) = parse_number::<b'.'>(&text[p..]) else {
                 let end = text[p..]
                     .iter()
                     .position(|&b| is_blank(b) || b == b',')

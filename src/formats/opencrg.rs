@@ -363,8 +363,6 @@ mod regression {
                     $KD_Definition\n#:LR\u{fffd}I\nD:reference line u,m\nD:long section 1,m\n\
                     D:long section 2,m\n$\n$$$$\n";
         let mut reader = crate::formats::upload::UploadReader::new(1000);
-        let _ = reader
-            .feed(text.as_bytes())
-            .map(|()| reader.finish(&Default::default()));
+        let _ = reader.feed(text.as_bytes()).map(|()| reader.finish());
     }
 }

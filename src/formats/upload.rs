@@ -9,7 +9,8 @@
 
 use super::erd::{ErdReader, ERD_MAGIC};
 use super::opencrg::{self, MAX_CRG_BYTES};
-use super::{table_to_profile, TableOptions, TextReader, UploadError};
+use super::{table_to_upload, ReadOptions, TableOptions, TextReader, UploadError};
+use crate::spectral::report::ProfileColumns;
 use crate::spectral::{InvalidInput, Profile, ProfileError};
 
 /// Bytes held back to decide the format (a CRG or ERD first line starts within them).
@@ -26,6 +27,9 @@ pub struct UploadOptions {
     /// Lateral positions (m) of the CRG long sections to read as tracks; default the section
     /// nearest v = 0.
     pub crg_v_m: Option<Vec<f64>>,
+    /// How to read delimited text and which of its columns to use; refused for ERD and OpenCRG
+    /// files, which name their own channels.
+    pub read: ReadOptions,
 }
 
 /// The format detected.
@@ -41,7 +45,10 @@ pub enum Format {
 pub struct Upload {
     pub profile: Profile,
     pub format: Format,
-    /// For the response's `warnings` (e.g. a CRG section trimmed at its NaN ends).
+    /// The columns of delimited text used as stations and tracks (`None` for ERD and OpenCRG).
+    pub columns: Option<ProfileColumns>,
+    /// For the response's `warnings` (e.g. a CRG section trimmed at its NaN ends, missing values
+    /// filled).
     pub warnings: Vec<String>,
 }
 
@@ -66,17 +73,35 @@ enum State {
 #[derive(Debug)]
 pub struct UploadReader {
     max_samples: usize,
+    options: UploadOptions,
     state: State,
 }
 
 impl UploadReader {
-    /// A reader that refuses more than `max_samples` samples per track (rows of text or CRG, an
-    /// ERD's declared count) before holding them.
+    /// A reader with the default [`UploadOptions`]: see [`with_options`](Self::with_options).
     pub fn new(max_samples: usize) -> Self {
         Self {
             max_samples,
+            options: UploadOptions::default(),
             state: State::Detecting(Vec::new()),
         }
+    }
+
+    /// A reader that refuses more than `max_samples` samples per track (rows of text or CRG, an
+    /// ERD's declared count) before holding them, and reads the upload as `options` say (for
+    /// delimited text, `decimal`, `delimiter` and `missing` as it streams, the columns at
+    /// [`finish`](Self::finish)).
+    ///
+    /// # Errors
+    /// Read options that contradict each other (see [`TextReader::with_options`]), checked before
+    /// a byte is read whatever the format turns out to be.
+    pub fn with_options(max_samples: usize, options: UploadOptions) -> Result<Self, UploadError> {
+        TextReader::with_options(0, &options.read)?;
+        Ok(Self {
+            max_samples,
+            options,
+            state: State::Detecting(Vec::new()),
+        })
     }
 
     /// The format, once the first bytes have decided it.
@@ -112,7 +137,10 @@ impl UploadReader {
 
     fn start(&mut self, format: Format, held: &[u8]) -> Result<(), UploadError> {
         self.state = match format {
-            Format::Text => State::Text(TextReader::new(self.max_samples)),
+            Format::Text => State::Text(TextReader::with_options(
+                self.max_samples,
+                &self.options.read,
+            )?),
             Format::Erd => State::Erd(ErdReader::new(self.max_samples)),
             Format::OpenCrg => State::Crg(Vec::new()),
         };
@@ -124,22 +152,32 @@ impl UploadReader {
     /// # Errors
     /// What the format's reader refuses (an [`UploadError`] naming the line, the column or the
     /// lateral position), or what the core refuses of the profile ([`ProfileError`]).
-    pub fn finish(mut self, options: &UploadOptions) -> Result<Upload, ReadError> {
+    pub fn finish(mut self) -> Result<Upload, ReadError> {
         if let State::Detecting(held) = &mut self.state {
             let held = std::mem::take(held);
             let format = detect(&held, true).unwrap_or(Format::Text);
             self.start(format, &held)?;
         }
+        let options = &self.options;
+        if !matches!(self.state, State::Text(_)) {
+            refuse_text_options(&options.read, self.format())?;
+        }
         match self.state {
             State::Detecting(_) => unreachable!("started above"),
-            State::Text(r) => Ok(Upload {
-                profile: table_to_profile(r.finish()?, &options.table, self.max_samples)?,
-                format: Format::Text,
-                warnings: Vec::new(),
-            }),
+            State::Text(r) => {
+                let table =
+                    table_to_upload(r.finish()?, &options.table, &options.read, self.max_samples)?;
+                Ok(Upload {
+                    profile: table.profile,
+                    format: Format::Text,
+                    columns: Some(table.columns),
+                    warnings: table.warnings,
+                })
+            }
             State::Erd(r) => Ok(Upload {
                 profile: r.finish(&options.table)?,
                 format: Format::Erd,
+                columns: None,
                 warnings: Vec::new(),
             }),
             State::Crg(buf) => {
@@ -147,11 +185,37 @@ impl UploadReader {
                 Ok(Upload {
                     profile: crg.profile,
                     format: Format::OpenCrg,
+                    columns: None,
                     warnings: crg.warnings,
                 })
             }
         }
     }
+}
+
+/// The options of delimited text are refused for an ERD or OpenCRG file rather than ignored: its
+/// channels are its own (`crg_v_m` picks CRG sections).
+fn refuse_text_options(read: &ReadOptions, format: Option<Format>) -> Result<(), UploadError> {
+    let given = [
+        ("station", read.station.is_some()),
+        ("tracks", read.tracks.is_some()),
+        ("decimal", read.decimal != super::Decimal::Auto),
+        ("delimiter", read.delimiter.is_some()),
+        ("missing", read.missing != super::Missing::Error),
+    ];
+    let Some((name, _)) = given.iter().find(|(_, g)| *g) else {
+        return Ok(());
+    };
+    let format = match format {
+        Some(Format::Erd) => "an ERD file",
+        _ => "an OpenCRG file",
+    };
+    Err(InvalidInput::new(
+        *name,
+        "given",
+        format!("reads delimited text; this upload is {format}, whose channels are its own"),
+    )
+    .into())
 }
 
 fn push_crg(buf: &mut Vec<u8>, chunk: &[u8]) -> Result<(), UploadError> {
@@ -203,13 +267,13 @@ pub fn detect(held: &[u8], at_end: bool) -> Option<Format> {
 /// Read a whole upload held in memory.
 ///
 /// # Errors
-/// As [`UploadReader::feed`] and [`UploadReader::finish`].
+/// As [`UploadReader::with_options`], [`UploadReader::feed`] and [`UploadReader::finish`].
 pub fn read_upload(
     bytes: &[u8],
     options: &UploadOptions,
     max_samples: usize,
 ) -> Result<Upload, ReadError> {
-    let mut reader = UploadReader::new(max_samples);
+    let mut reader = UploadReader::with_options(max_samples, options.clone())?;
     reader.feed(bytes)?;
-    reader.finish(options)
+    reader.finish()
 }

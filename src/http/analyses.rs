@@ -24,7 +24,9 @@ pub struct MultipartUpload {
     /// OpenCRG, detected from the content.
     #[schema(value_type = String, format = Binary)]
     profile: Vec<u8>,
-    /// The analysis settings (JSON); or give them in the query string.
+    /// The analysis settings (JSON); or give them in the query string. How to read the profile
+    /// part (`decimal`, `delimiter`, `missing`, `station`, `tracks`, `spacing_m`, `units`,
+    /// `start_m`) is given in the query string only: this part may come after the profile.
     options: Option<AnalysisSettings>,
 }
 
@@ -39,11 +41,15 @@ pub struct ProfileFile(Vec<u8>);
 ///
 /// The body is `application/json` (an `AnalysisRequest`), an upload (`text/csv`, `text/plain` or
 /// `application/octet-stream`; options in the query string) or `multipart/form-data` (a `profile`
-/// file part and an optional `options` JSON part). An upload's format is detected from its first
-/// bytes, whatever its content type: an UMTRI ERD file (`ERDFILEV2.00`; channels as tracks), an
-/// OpenCRG file (`$CT` or `$ROAD_CRG`; text or binary, long sections picked by `crg_v_m`), else
-/// delimited text (one column of elevations, station and elevation, or station then one column
-/// per track). An option may be given in the body or in the query, not both.
+/// file part and an optional `options` JSON part of analysis settings; how to read the profile
+/// part is given in the query string only, as the options part may come after it). An upload's
+/// format is detected from its first bytes, whatever its content type: an UMTRI ERD file
+/// (`ERDFILEV2.00`; channels as tracks), an OpenCRG file (`$CT` or `$ROAD_CRG`; text or binary,
+/// long sections picked by `crg_v_m`), else delimited text (one column of elevations, station and
+/// elevation, or station then one column per track; quoted fields as RFC 4180 writes them;
+/// decimal commas with `;` or tab delimiters; the columns chosen with `station` and `tracks`). An
+/// option may be given in the body or in the query, not both. The report of a text upload names
+/// the columns it used in `profile.columns`.
 #[utoipa::path(
     post,
     path = "/v1/analyses",
@@ -75,7 +81,7 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
     let query = parse_query(req.uri().query())?.options()?;
-    let upload = read_upload(&state, req).await?;
+    let upload = read_upload(&state, req, &query).await?;
     let (body, samples) = state
         .compute
         .run(&admission, move || {
@@ -92,7 +98,11 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
 /// at a time; an OpenCRG file is buffered); what costs CPU in proportion to the whole upload —
 /// parsing a JSON body or an OpenCRG file, resampling — is left to [`Upload::into_inputs`], which
 /// callers run with the analysis on the blocking pool, so a large request never stalls the runtime.
-pub(crate) async fn read_upload(state: &AppState, req: Request) -> Result<Upload, AppError> {
+pub(crate) async fn read_upload(
+    state: &AppState,
+    req: Request,
+    query: &QueryOptions,
+) -> Result<Upload, AppError> {
     let limit = state.settings.body_limit_bytes;
     let max_samples = state.settings.max_samples;
     Ok(match media_type(req.headers()) {
@@ -102,11 +112,11 @@ pub(crate) async fn read_upload(state: &AppState, req: Request) -> Result<Upload
         }
         MediaType::Text | MediaType::OctetStream => {
             let (parts, body) = req.into_parts();
-            let mut reader = UploadReader::new(max_samples);
+            let mut reader = UploadReader::with_options(max_samples, query.upload_options())?;
             stream_upload(&parts.headers, body, limit, &mut reader).await?;
-            Upload::File(reader, Box::new(None))
+            Upload::File(Box::new(reader), Box::new(None))
         }
-        MediaType::Multipart => read_multipart(state, req).await?,
+        MediaType::Multipart => read_multipart(state, req, query).await?,
         MediaType::Missing => return Err(AppError::UnsupportedMediaType("(none)".into())),
         MediaType::Other(t) => return Err(AppError::UnsupportedMediaType(t)),
     })
@@ -117,7 +127,7 @@ pub(crate) enum Upload {
     Json(axum::body::Bytes),
     /// A profile file fed to its reader, not finished, and the settings of a multipart `options`
     /// part.
-    File(UploadReader, Box<Option<AnalysisSettings>>),
+    File(Box<UploadReader>, Box<Option<AnalysisSettings>>),
 }
 
 impl Upload {
@@ -130,7 +140,7 @@ impl Upload {
         Ok(match self {
             Upload::Json(bytes) => AnalysisInputs::from_json(&bytes, query, max_samples)?,
             Upload::File(reader, options) => {
-                AnalysisInputs::from_upload(reader, *options, query, max_samples)?
+                AnalysisInputs::from_upload(*reader, *options, query, max_samples)?
             }
         })
     }
@@ -153,7 +163,14 @@ pub(crate) fn parse_query(query: Option<&str>) -> Result<UploadQuery, AppError> 
         .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()).into())
 }
 
-async fn read_multipart(state: &AppState, req: Request) -> Result<Upload, AppError> {
+/// The parts of a multipart upload. The profile part is read as it streams, with the read options
+/// (`decimal`, `delimiter`, `missing`, `station`, `tracks`) of the query string only: the options
+/// part may come after it.
+async fn read_multipart(
+    state: &AppState,
+    req: Request,
+    query: &QueryOptions,
+) -> Result<Upload, AppError> {
     let limit = state.settings.body_limit_bytes;
     super::body::check_declared_length(req.headers(), limit)?;
     let multipart_error = |e: axum::extract::multipart::MultipartError| {
@@ -171,7 +188,8 @@ async fn read_multipart(state: &AppState, req: Request) -> Result<Upload, AppErr
     while let Some(mut field) = multipart.next_field().await.map_err(multipart_error)? {
         match field.name().unwrap_or("") {
             "profile" => {
-                let mut reader = UploadReader::new(state.settings.max_samples);
+                let mut reader =
+                    UploadReader::with_options(state.settings.max_samples, query.upload_options())?;
                 while let Some(chunk) = field.chunk().await.map_err(multipart_error)? {
                     reader.feed(&chunk)?;
                 }
@@ -200,5 +218,5 @@ async fn read_multipart(state: &AppState, req: Request) -> Result<Upload, AppErr
         )
         .into());
     };
-    Ok(Upload::File(reader, Box::new(options)))
+    Ok(Upload::File(Box::new(reader), Box::new(options)))
 }

@@ -56,7 +56,7 @@ pub async fn chart(
     let max_samples = state.settings.max_samples;
     let (name, query) = split_name(req.uri().query())?;
     let query = query.options()?;
-    let upload = read_upload(&state, req).await?;
+    let upload = read_upload(&state, req, &query).await?;
     let svg = state
         .compute
         .run(&admission, move || {

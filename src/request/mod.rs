@@ -42,7 +42,8 @@ pub use sweep::{ComfortInput, SpeedRangeInput};
 pub use vehicle::{AxleParameters, VehicleParameters, VehicleSpec};
 
 use crate::formats::upload::{ReadError, UploadReader};
-use crate::formats::{table_to_profile, Table, UploadError};
+use crate::formats::{table_to_upload, Table, UploadError};
+use crate::spectral::report::ProfileColumns;
 use crate::spectral::{
     analyze, AnalysisOptions, HalfCar, InvalidInput, Profile, ProfileError, Report, TooManySamples,
 };
@@ -97,8 +98,11 @@ pub struct AnalysisInputs {
     pub profile: Profile,
     pub vehicle: HalfCar,
     pub options: AnalysisOptions,
-    /// What reading the upload changed (e.g. an OpenCRG section trimmed at its NaN ends): the
-    /// first of the report's warnings.
+    /// The columns of a table upload used as stations and tracks, for the report's
+    /// `profile.columns` (`None` for a JSON profile).
+    pub columns: Option<ProfileColumns>,
+    /// What reading the upload warns of (missing values filled), put first in the report's
+    /// `warnings`.
     pub warnings: Vec<String>,
 }
 
@@ -134,11 +138,14 @@ impl AnalysisInputs {
     }
 
     /// A table read from an upload, with the options of a multipart `options` part (if any) and
-    /// the query string (or the CLI's flags), combined by [`AnalysisSettings::combine`].
+    /// the query string (or the CLI's flags), combined by [`AnalysisSettings::combine`]; the
+    /// columns and the missing values as `query.read` says (the table itself read by a
+    /// [`TextReader::with_options`](crate::formats::TextReader::with_options) of the same
+    /// options).
     ///
     /// # Errors
     /// Any option the contract refuses, or an option given twice; whatever
-    /// [`table_to_profile`] refuses; more than `max_samples` samples per track.
+    /// [`table_to_upload`] refuses; more than `max_samples` samples per track.
     pub fn from_table(
         table: Table,
         body: Option<AnalysisSettings>,
@@ -146,13 +153,17 @@ impl AnalysisInputs {
         max_samples: usize,
     ) -> Result<Self, RequestError> {
         let settings = AnalysisSettings::combine(body.unwrap_or_default(), query.settings.clone())?;
-        let profile = table_to_profile(table, &query.table, max_samples)?;
-        Self::new(profile, &settings, max_samples)
+        let upload = table_to_upload(table, &query.table, &query.read, max_samples)?;
+        let mut inputs = Self::new(upload.profile, &settings, max_samples)?;
+        inputs.columns = Some(upload.columns);
+        inputs.warnings = upload.warnings;
+        Ok(inputs)
     }
 
     /// An upload (delimited text, ERD or OpenCRG, its format detected from the content) fed to
-    /// `reader`, read here with the query's upload options (`spacing_m`, `units`, `start_m`,
-    /// `distance_units`, `crg_v_m`), with the options of a multipart `options` part (if any) and
+    /// `reader`, which was made with the query's upload options ([`QueryOptions::upload_options`]:
+    /// `spacing_m`, `units`, `start_m`, `distance_units`, `crg_v_m`, and how to read and choose
+    /// the columns of delimited text), with the options of a multipart `options` part (if any) and
     /// the query string (or the CLI's flags), combined by [`AnalysisSettings::combine`]. The
     /// reader's warnings lead the report's.
     ///
@@ -170,8 +181,9 @@ impl AnalysisInputs {
         max_samples: usize,
     ) -> Result<Self, RequestError> {
         let settings = AnalysisSettings::combine(body.unwrap_or_default(), query.settings.clone())?;
-        let upload = reader.finish(&query.upload_options())?;
+        let upload = reader.finish()?;
         let mut inputs = Self::new(upload.profile, &settings, max_samples)?;
+        inputs.columns = upload.columns;
         inputs.warnings = upload.warnings;
         Ok(inputs)
     }
@@ -191,6 +203,7 @@ impl AnalysisInputs {
             profile,
             vehicle,
             options,
+            columns: None,
             warnings: Vec::new(),
         })
     }
@@ -200,12 +213,13 @@ impl AnalysisInputs {
         self.profile.samples() * self.profile.tracks().len()
     }
 
-    /// The report, the upload's warnings first.
+    /// The report, with the columns used and the reading's warnings (before the analysis's own).
     ///
     /// # Errors
     /// What depends on the profile: see [`analyze`].
     pub fn analyze(&self) -> Result<Report, InvalidInput> {
         let mut report = analyze(&self.profile, &self.vehicle, &self.options)?;
+        report.profile.columns.clone_from(&self.columns);
         if !self.warnings.is_empty() {
             report.warnings.splice(0..0, self.warnings.iter().cloned());
         }

@@ -7,7 +7,9 @@ use super::schema::preset_name_schema;
 use super::sweep::{ComfortInput, SpeedRangeInput};
 use super::vehicle::VehicleSpec;
 use crate::formats::upload::UploadOptions;
-use crate::formats::TableOptions;
+use crate::formats::{
+    parse_column_list, ColumnRef, Decimal, FieldDelimiter, Missing, ReadOptions, TableOptions,
+};
 use crate::spectral::iri::IriUnits;
 use crate::spectral::response::Scale;
 use crate::spectral::{DistanceUnits, InvalidInput, Units};
@@ -35,6 +37,24 @@ pub struct UploadQuery {
     /// `-0.75,0.75`: a position on a section reads it, one between two sections their linear
     /// interpolation. Default: the section nearest v = 0.
     pub crg_v_m: Option<String>,
+    /// Decimal separator of the numbers: `auto` (default: a point, or a comma when the delimiter
+    /// is `;`, a tab or whitespace and the numbers use one), `point` or `comma` (never with the
+    /// delimiter `,`).
+    pub decimal: Option<Decimal>,
+    /// Field delimiter: `comma`, `semicolon`, `tab` (one tab between fields) or `whitespace`
+    /// (runs of spaces and tabs); detected from the first data line when absent.
+    pub delimiter: Option<FieldDelimiter>,
+    /// A blank or `NaN` cell: `error` (default: refused, naming its line and column) or
+    /// `interpolate` (filled linearly between its measured neighbours when the gap spans at most
+    /// 1 m of stations, never at the ends, with a warning giving the count).
+    pub missing: Option<Missing>,
+    /// The station column, by header name or 1-based index (default: the first column, unless
+    /// the table has one column).
+    pub station: Option<String>,
+    /// The elevation columns, one per track, comma-separated header names or 1-based indices,
+    /// e.g. `left_mm,right_mm` or `2,3` (default: every column but the station's, refused when a
+    /// header name says it is not an elevation: speed, lat, lon, time, gps, ...).
+    pub tracks: Option<String>,
     /// Comma-separated speeds (km/h), e.g. `25.6,120`: 1 to 16, each from 1 to 500.
     pub speeds_kmh: Option<String>,
     /// A vehicle preset.
@@ -81,7 +101,7 @@ impl UploadQuery {
     /// What the query says, checked: how to read a table, and the analysis options.
     ///
     /// # Errors
-    /// As [`UploadQuery::settings`].
+    /// As [`UploadQuery::settings`] and [`UploadQuery::read_options`].
     pub fn options(&self) -> Result<QueryOptions, InvalidInput> {
         Ok(QueryOptions {
             table: self.table_options(),
@@ -90,8 +110,38 @@ impl UploadQuery {
                 .as_deref()
                 .map(|list| numbers("crg_v_m", list))
                 .transpose()?,
+            read: self.read_options()?,
             reads_table: self.reads_table(),
             settings: self.settings()?,
+        })
+    }
+
+    /// How to read the delimited text and which of its columns to use.
+    ///
+    /// # Errors
+    /// An empty `station`, or an empty `tracks` or item of it.
+    pub fn read_options(&self) -> Result<ReadOptions, InvalidInput> {
+        let station = match self.station.as_deref() {
+            None => None,
+            Some(s) if s.trim().is_empty() => {
+                return Err(InvalidInput::new(
+                    "station",
+                    s,
+                    "is empty: give a column's header name or its 1-based index",
+                ))
+            }
+            Some(s) => Some(ColumnRef::parse(s)),
+        };
+        Ok(ReadOptions {
+            decimal: self.decimal.unwrap_or_default(),
+            delimiter: self.delimiter,
+            missing: self.missing.unwrap_or_default(),
+            station,
+            tracks: self
+                .tracks
+                .as_deref()
+                .map(|t| parse_column_list("tracks", t))
+                .transpose()?,
         })
     }
 
@@ -103,6 +153,11 @@ impl UploadQuery {
             ("start_m", self.start_m.is_some()),
             ("distance_units", self.distance_units.is_some()),
             ("crg_v_m", self.crg_v_m.is_some()),
+            ("decimal", self.decimal.is_some()),
+            ("delimiter", self.delimiter.is_some()),
+            ("missing", self.missing.is_some()),
+            ("station", self.station.is_some()),
+            ("tracks", self.tracks.is_some()),
         ]
         .into_iter()
         .find_map(|(name, given)| given.then_some(name))
@@ -199,17 +254,22 @@ pub struct QueryOptions {
     pub table: TableOptions,
     /// The OpenCRG long sections to read (`crg_v_m`), as numbers; each checked by the reader.
     pub crg_v_m: Option<Vec<f64>>,
+    /// How to read delimited text: for [`TextReader::with_options`](crate::formats::TextReader::with_options)
+    /// and [`table_to_upload`](crate::formats::table_to_upload).
+    pub read: ReadOptions,
     /// The first table-reading parameter given, if any.
     pub reads_table: Option<&'static str>,
     pub settings: AnalysisSettings,
 }
 
 impl QueryOptions {
-    /// What the upload reader needs: the table options and the CRG lateral positions.
+    /// What the upload reader needs: the table options, the CRG lateral positions and how to
+    /// read delimited text.
     pub fn upload_options(&self) -> UploadOptions {
         UploadOptions {
             table: self.table,
             crg_v_m: self.crg_v_m.clone(),
+            read: self.read.clone(),
         }
     }
 }

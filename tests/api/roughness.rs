@@ -33,6 +33,21 @@ fn sorel_json(extra: Value) -> Value {
     body
 }
 
+/// The report of the Sorel upload without `profile.columns` (which a JSON profile has not), having
+/// checked it names the file's two columns.
+fn as_from_json(mut upload: Value) -> Value {
+    let columns = upload["profile"]
+        .as_object_mut()
+        .unwrap()
+        .remove("columns")
+        .unwrap();
+    assert_eq!(
+        columns,
+        json!({"station": "column 1", "tracks": ["column 2"]})
+    );
+    upload
+}
+
 /// (query, JSON options, the CLI flag, the field refused).
 type Case = (&'static str, Value, fn(&mut AnalyzeArgs), &'static str);
 
@@ -116,7 +131,7 @@ async fn the_query_the_json_and_the_flags_give_the_same_report() {
         )
         .await
         .json();
-    assert_eq!(by_json, by_query);
+    assert_eq!(by_json, as_from_json(by_query.clone()));
     let mut a = args(SOREL);
     a.iri_continuous_m = Some(2.0);
     a.roughness_base_m = Some(10.0);
@@ -210,7 +225,7 @@ async fn in_per_mi_is_63_36_times_every_m_per_km() {
         )
         .await
         .json();
-    assert_eq!(by_json, both);
+    assert_eq!(by_json, as_from_json(both));
 }
 
 #[tokio::test]

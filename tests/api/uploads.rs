@@ -19,6 +19,12 @@ fn sorel_columns() -> (Vec<f64>, Vec<f64>) {
         .unzip()
 }
 
+/// A report without `profile.columns`, which only a table upload has.
+fn without_columns(mut report: Value) -> Value {
+    report["profile"].as_object_mut().unwrap().remove("columns");
+    report
+}
+
 #[tokio::test]
 async fn json_text_and_multipart_give_the_same_report() {
     let app = spawn_app();
@@ -27,16 +33,21 @@ async fn json_text_and_multipart_give_the_same_report() {
         .await;
     assert_eq!(text.status, 200, "{}", String::from_utf8_lossy(&text.body));
     let text = text.json();
+    assert_eq!(
+        text["profile"]["columns"],
+        json!({"station": "column 1", "tracks": ["column 2"]})
+    );
 
     let (stations, z) = sorel_columns();
     let body = json!({"profile": {"elevations": z, "spacing_m": 0.25, "start_m": stations[0]}, "speeds_kmh": [25.6, 120]});
     let from_json = app.post_json("/v1/analyses", &body).await.json();
-    assert_eq!(from_json, text);
+    assert!(from_json["profile"].get("columns").is_none());
+    assert_eq!(from_json, without_columns(text.clone()));
     let with_stations =
         json!({"profile": {"elevations": z, "stations_m": stations}, "speeds_kmh": [25.6, 120]});
     assert_eq!(
         app.post_json("/v1/analyses", &with_stations).await.json(),
-        text
+        without_columns(text.clone())
     );
 
     let (ct, body) = multipart(&[
@@ -99,7 +110,11 @@ async fn every_delimiter_header_and_comments_read_alike() {
     ] {
         let r = app.post("/v1/analyses?speeds_kmh=80", ct, body).await;
         assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
-        assert_eq!(r.json(), reference);
+        // The same numbers; the columns are named as the header names them.
+        assert_eq!(
+            without_columns(r.json()),
+            without_columns(reference.clone())
+        );
     }
 }
 
@@ -284,6 +299,13 @@ async fn the_cli_prints_what_the_api_returns() {
         .json();
     let args = AnalyzeArgs {
         file: format!("{MANIFEST}/examples/profiles/sorel_profile_1.txt").into(),
+        station: None,
+        tracks: None,
+        decimal: None,
+        delimiter: None,
+        missing: None,
+        spacing_m: None,
+        units: None,
         speeds_kmh: Some("25.6,120".into()),
         vehicle: Some("barbosa-2011".into()),
         iri_segment_m: Some(50.0),
@@ -306,6 +328,11 @@ fn the_cli_holds_a_resampling_to_max_samples() {
     std::fs::write(&file, "0 0\n0.1 0\n0.3 0\n100 0\n").unwrap();
     let args = AnalyzeArgs {
         file: file.clone(),
+        station: None,
+        tracks: None,
+        decimal: None,
+        delimiter: None,
+        missing: None,
         spacing_m: Some(0.1),
         max_samples: 500,
         ..AnalyzeArgs::default()
@@ -332,4 +359,125 @@ async fn a_coarse_spacing_gets_the_minimum_segment_not_a_panic() {
         .await;
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
     assert_eq!(r.json()["psd"]["segment_samples"], 16);
+}
+
+/// Issue 14 through the API: the Sorel profile as spreadsheets and profilers write it gives the
+/// plain upload's IRI (the reference: the plain file, read by the verified path).
+#[tokio::test]
+async fn spreadsheet_and_profiler_exports_give_the_plain_iri() {
+    let app = spawn_app();
+    let iri = |r: &Reply| r.json()["iri"]["m_per_km"].as_f64().unwrap();
+    let plain = app.post("/v1/analyses", "text/plain", sorel()).await;
+    assert_eq!(plain.status, 200);
+    let reference = iri(&plain);
+    let (stations, z) = sorel_columns();
+    let rows = |f: &dyn Fn(f64, f64) -> String| -> String {
+        stations.iter().zip(&z).map(|(s, v)| f(*s, *v)).collect()
+    };
+    let quoted = format!(
+        "\"station\",\"elev\"\n{}",
+        rows(&|s, v| format!("\"{s}\",\"{v}\"\n"))
+    );
+    let comma = |x: f64| x.to_string().replace('.', ",");
+    let semicolon = rows(&|s, v| format!("{};{}\n", comma(s), comma(v)));
+    let profiler = format!(
+        "distance_m,left_m,right_m,speed_kmh,gps_lat\n{}",
+        rows(&|s, v| format!("{s},{v},{v},80,46.0\n"))
+    );
+    for (query, body) in [
+        ("", quoted),
+        ("", semicolon.clone()),
+        ("?decimal=comma&delimiter=semicolon", semicolon),
+        ("?tracks=left_m", profiler.clone()),
+        ("?station=1&tracks=2,3", profiler.clone()),
+    ] {
+        let r = app
+            .post(&format!("/v1/analyses{query}"), "text/csv", body)
+            .await;
+        assert_eq!(
+            r.status,
+            200,
+            "{query}: {}",
+            String::from_utf8_lossy(&r.body)
+        );
+        ridespec::close::assert_close(query, iri(&r), reference, 1e-12, 0.0);
+    }
+    let r = app.post("/v1/analyses", "text/csv", profiler).await;
+    assert_eq!(r.status, 422);
+    assert!(String::from_utf8_lossy(&r.body).contains("tracks"));
+}
+
+/// `missing=interpolate` through the API and the CLI: a blank cell filled as the straight line
+/// between its neighbours (the reference: the plain upload with that value written in), with the
+/// warning; the CLI's flags giving the API's JSON.
+#[tokio::test]
+async fn missing_interpolate_through_the_api_and_the_cli() {
+    let app = spawn_app();
+    let (stations, mut z) = sorel_columns();
+    let k = 1000;
+    let t = (stations[k] - stations[k - 1]) / (stations[k + 1] - stations[k - 1]);
+    z[k] = z[k - 1] + t * (z[k + 1] - z[k - 1]);
+    let table = |blank: bool| -> String {
+        let rows: String = stations
+            .iter()
+            .zip(&z)
+            .enumerate()
+            .map(|(i, (s, v))| match blank && i == k {
+                true => format!("{s},,80\n"),
+                false => format!("{s},{v},80\n"),
+            })
+            .collect();
+        format!("distance_m,elev_m,speed_kmh\n{rows}")
+    };
+    let q = "/v1/analyses?tracks=elev_m";
+    let reference = app.post(q, "text/csv", table(false)).await.json();
+    let refused = app.post(q, "text/csv", table(true)).await;
+    assert_eq!(refused.status, 422);
+    let r = app
+        .post(&format!("{q}&missing=interpolate"), "text/csv", table(true))
+        .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let r = r.json();
+    ridespec::close::assert_close(
+        "iri",
+        r["iri"]["m_per_km"].as_f64().unwrap(),
+        reference["iri"]["m_per_km"].as_f64().unwrap(),
+        1e-12,
+        0.0,
+    );
+    assert!(
+        r["warnings"][0]
+            .as_str()
+            .unwrap()
+            .starts_with("1 missing values"),
+        "{}",
+        r["warnings"]
+    );
+
+    let file =
+        std::env::temp_dir().join(format!("ridespec-cli-missing-{}.csv", std::process::id()));
+    std::fs::write(&file, table(true)).unwrap();
+    let args = AnalyzeArgs {
+        file: file.clone(),
+        station: Some("1".into()),
+        tracks: Some("elev_m".into()),
+        decimal: Some("point".into()),
+        delimiter: Some("comma".into()),
+        missing: Some("interpolate".into()),
+        max_samples: 1_000_000,
+        ..AnalyzeArgs::default()
+    };
+    let mut out = Vec::new();
+    let result = ridespec::cli::analyze(&args, &mut out);
+    std::fs::remove_file(&file).unwrap();
+    result.unwrap();
+    let http = app
+        .post(
+            "/v1/analyses?station=1&tracks=elev_m&decimal=point&delimiter=comma&missing=interpolate",
+            "text/csv",
+            table(true),
+        )
+        .await
+        .json();
+    assert_eq!(serde_json::from_slice::<Value>(&out).unwrap(), http);
 }

@@ -301,7 +301,7 @@ fn read_text(
             let v = if cell.first() == Some(&b'*') {
                 f64::NAN
             } else {
-                match parse_number(cell) {
+                match parse_number::<b'.'>(cell) {
                     Some((v, n)) if n == cell.len() && !cell.is_empty() => v,
                     _ => {
                         return Err(InvalidInput::new(
