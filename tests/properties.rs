@@ -979,3 +979,32 @@ fn uploads_cut_or_changed_anywhere_never_panic() {
         prop_assert_eq!(whole, chunked);
     });
 }
+
+/// Found by the upload_reader fuzz target (2026-12-15): the report of a one-column upload names no
+/// station column (`profile.columns.station` is `null`), which the finiteness check took for a NaN.
+/// A `null` there is the declared absence, and is allowed; a report of such an upload passes.
+#[test]
+fn a_one_column_upload_reports_a_null_station_column_and_passes_the_finiteness_check() {
+    use ridespec::request::{AnalysisInputs, QueryOptions};
+    let text: String = (0..400)
+        .map(|i| format!("{:.6}\n", -100.0 - 0.37 * f64::from(i)))
+        .collect();
+    let query = QueryOptions {
+        table: TableOptions {
+            spacing_m: Some(1.0),
+            ..TableOptions::default()
+        },
+        ..QueryOptions::default()
+    };
+    let mut reader =
+        ridespec::formats::upload::UploadReader::with_options(20_000, query.upload_options())
+            .unwrap();
+    reader.feed(text.as_bytes()).unwrap();
+    let report = AnalysisInputs::from_upload(reader, None, &query, 20_000)
+        .unwrap()
+        .analyze()
+        .unwrap();
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["profile"]["columns"]["station"], Value::Null);
+    common::check_report(&report).unwrap();
+}

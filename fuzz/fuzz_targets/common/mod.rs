@@ -227,6 +227,8 @@ pub fn check_report(r: &Report) -> Check {
 
 /// Paths (array indices written `*`) where a report's JSON may hold `null`.
 pub const REPORT_NULLABLE: &[&str] = &[
+    // The station column of an upload of elevations only (uniform spacing, no stations).
+    "profile.columns.station",
     "iso8608",
     "iso8608.class_bounds.upper_m3",
     "iso8608.free_fit",
