@@ -175,9 +175,13 @@ async fn read_multipart(
     super::body::check_declared_length(req.headers(), limit)?;
     let multipart_error = |e: axum::extract::multipart::MultipartError| {
         if e.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
-            AppError::BodyTooLarge { limit }
-        } else {
-            AppError::BadRequest(e.body_text())
+            return AppError::BodyTooLarge { limit };
+        }
+        // Under the multipart reader: the limit (past a layer of wrapping axum does not look
+        // through), a corrupt gzip stream, or else the framing.
+        match super::body::body_error(&e, limit) {
+            AppError::BadRequest(_) => AppError::BadRequest(e.body_text()),
+            other => other,
         }
     };
     let mut multipart = Multipart::from_request(req, state)

@@ -1,6 +1,7 @@
 //! Request bodies: media types, bounded reads, streamed uploads, and a JSON extractor whose every
 //! rejection is a problem document.
 
+use super::encoding::InflateError;
 use super::error::AppError;
 use super::AppState;
 use crate::formats::upload::UploadReader;
@@ -57,12 +58,21 @@ pub fn check_declared_length(headers: &HeaderMap, limit: usize) -> Result<(), Ap
     }
 }
 
-fn body_error(e: Box<dyn std::error::Error + Send + Sync>, limit: usize) -> AppError {
-    if e.downcast_ref::<LengthLimitError>().is_some() {
-        AppError::BodyTooLarge { limit }
-    } else {
-        AppError::BadRequest(format!("the request body could not be read: {e}"))
+/// What a failed read of the body was: over the limit (the inflated bytes or, for a gzip body,
+/// the compressed ones), a gzip stream the decoder could not read, or the connection failing. The
+/// cause may sit under layers of wrapping (`axum::Error`, multipart), so the chain is searched.
+pub(crate) fn body_error(e: &(dyn std::error::Error + 'static), limit: usize) -> AppError {
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        if c.is::<LengthLimitError>() {
+            return AppError::BodyTooLarge { limit };
+        }
+        if let Some(inflate) = c.downcast_ref::<InflateError>() {
+            return AppError::CorruptEncoding(inflate.to_string());
+        }
+        cause = c.source();
     }
+    AppError::BadRequest(format!("the request body could not be read: {e}"))
 }
 
 /// The whole body, refused past `limit` bytes without reading further.
@@ -76,7 +86,7 @@ pub async fn read_limited(
         .collect()
         .await
         .map(|c| c.to_bytes())
-        .map_err(|e| body_error(e, limit))
+        .map_err(|e| body_error(&*e, limit))
 }
 
 /// Feed the body to `reader` frame by frame as it arrives (text and ERD are parsed as they
@@ -90,7 +100,7 @@ pub async fn stream_upload(
     check_declared_length(headers, limit)?;
     let mut body = Limited::new(body, limit);
     while let Some(frame) = body.frame().await {
-        let frame = frame.map_err(|e| body_error(e, limit))?;
+        let frame = frame.map_err(|e| body_error(&*e, limit))?;
         if let Ok(data) = frame.into_data() {
             reader.feed(&data)?;
         }

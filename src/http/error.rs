@@ -43,6 +43,12 @@ pub enum AppError {
     BadRequest(String),
     #[error("unsupported media type {0}")]
     UnsupportedMediaType(String),
+    /// A `Content-Encoding` other than `gzip` or `identity` (415), the header's value.
+    #[error("unsupported content encoding {0}")]
+    UnsupportedEncoding(String),
+    /// A `Content-Encoding: gzip` body the decoder could not read (400), the decoder's message.
+    #[error("corrupt gzip body: {0}")]
+    CorruptEncoding(String),
     #[error("request body larger than {limit} bytes")]
     BodyTooLarge { limit: usize },
     #[error("more than {limit} samples")]
@@ -113,6 +119,16 @@ impl AppError {
                 "unsupported-media-type",
                 "Unsupported media type",
             ),
+            AppError::UnsupportedEncoding(_) => (
+                S::UNSUPPORTED_MEDIA_TYPE,
+                "unsupported-content-encoding",
+                "Unsupported content encoding",
+            ),
+            AppError::CorruptEncoding(_) => (
+                S::BAD_REQUEST,
+                "corrupt-content-encoding",
+                "Corrupt compressed body",
+            ),
             AppError::BodyTooLarge { .. } => (
                 S::PAYLOAD_TOO_LARGE,
                 "body-too-large",
@@ -152,6 +168,19 @@ impl AppError {
                 "send application/json, text/csv, text/plain, application/octet-stream or multipart/form-data".to_string(),
                 Some("content-type".to_string()),
                 Some(excerpt(t)),
+            ),
+            AppError::UnsupportedEncoding(v) => (
+                "send Content-Encoding: gzip, or no Content-Encoding".to_string(),
+                Some("content-encoding".to_string()),
+                Some(excerpt(v)),
+            ),
+            AppError::CorruptEncoding(m) => (
+                format!(
+                    "Content-Encoding: gzip, but the body is not a gzip stream ({})",
+                    excerpt(m)
+                ),
+                Some("content-encoding".to_string()),
+                Some("gzip".to_string()),
             ),
             AppError::BodyTooLarge { limit } => (
                 format!("the body limit is {limit} bytes (RIDESPEC_BODY_LIMIT_BYTES)"),
@@ -218,6 +247,10 @@ impl IntoResponse for AppError {
         );
         if matches!(self, AppError::Overloaded | AppError::Timeout(_)) {
             headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_S));
+        }
+        if matches!(self, AppError::UnsupportedEncoding(_)) {
+            // RFC 9110 §12.5.3: the codings this server takes.
+            headers.insert(header::ACCEPT_ENCODING, HeaderValue::from_static("gzip"));
         }
         if matches!(self, AppError::Unauthorized) {
             headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));

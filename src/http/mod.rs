@@ -3,7 +3,8 @@
 //! * [`analyses`] — `POST /v1/analyses`; [`charts`] — `POST /v1/charts/{kind}`; [`vehicle`] —
 //!   `/v1/vehicle/*`; [`iso8608`] — the classes; [`ops`] — health, readiness, metrics; [`page`] —
 //!   `GET /`, the page for a person, with its assets beside it.
-//! * [`body`] — media types, bounded and streamed bodies, the JSON extractor.
+//! * [`body`] — media types, bounded and streamed bodies, the JSON extractor; [`encoding`] —
+//!   `Content-Encoding: gzip` bodies, inflated within the body limit.
 //! * [`error`] — every failure as a problem document; [`docs`] — the OpenAPI document.
 //! * [`settings`], [`state`], [`middleware`], [`compute`] (the workers), [`server`] (the socket).
 
@@ -12,6 +13,7 @@ pub mod body;
 pub mod charts;
 pub mod compute;
 pub mod docs;
+pub mod encoding;
 pub mod error;
 pub mod iso8608;
 pub mod middleware;
@@ -73,7 +75,11 @@ fn cors(origins: &[String]) -> Option<CorsLayer> {
         CorsLayer::new()
             .allow_origin(allow)
             .allow_methods([Method::GET, Method::POST])
-            .allow_headers([header::CONTENT_TYPE, header::AUTHORIZATION])
+            .allow_headers([
+                header::CONTENT_TYPE,
+                header::CONTENT_ENCODING,
+                header::AUTHORIZATION,
+            ])
             .expose_headers([
                 header::HeaderName::from_static("x-request-id"),
                 header::RETRY_AFTER,
@@ -98,6 +104,8 @@ pub fn app_with_state(settings: &Settings, state: AppState) -> Router {
         .route("/page/{name}", axum::routing::get(page::asset))
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
+        // Inside the routes (an unknown path stays a 404) and behind the bearer tokens.
+        .route_layer(mw::from_fn_with_state(state.clone(), encoding::decode))
         .layer(mw::from_fn_with_state(state.clone(), middleware::authorize))
         .layer(mw::from_fn_with_state(state.clone(), middleware::timeout))
         .layer(DefaultBodyLimit::max(settings.body_limit_bytes))
