@@ -269,6 +269,26 @@ fn catalogue() -> Vec<(&'static str, Request<Body>, u16, Option<&'static str>)> 
             Some("content-type"),
         ),
         (
+            "an unknown content coding",
+            Request::post("/v1/analyses")
+                .header("content-type", "application/json")
+                .header("content-encoding", "br")
+                .body(Body::from("{}"))
+                .unwrap(),
+            415,
+            Some("content-encoding"),
+        ),
+        (
+            "a corrupt gzip body",
+            Request::post("/v1/analyses?spacing_m=0.1")
+                .header("content-type", "text/csv")
+                .header("content-encoding", "gzip")
+                .body(Body::from("0.1\n0.2\n"))
+                .unwrap(),
+            400,
+            Some("content-encoding"),
+        ),
+        (
             "no such path",
             Request::get("/v2/analyses").body(Body::empty()).unwrap(),
             404,

@@ -10,6 +10,7 @@ mod endpoints;
 mod errors;
 mod formats;
 mod golden;
+mod gzip;
 mod known_answers;
 mod one_path;
 mod openapi;
