@@ -49,14 +49,15 @@ pub struct ProfileFile(Vec<u8>);
 /// elevation, or station then one column per track; quoted fields as RFC 4180 writes them;
 /// decimal commas with `;` or tab delimiters; the columns chosen with `station` and `tracks`). An
 /// option may be given in the body or in the query, not both. The report of a text upload names
-/// the columns it used in `profile.columns`.
+/// the columns it used in `profile.columns`. Any form may be sent with `Content-Encoding: gzip`;
+/// the body limit holds for the inflated bytes too.
 #[utoipa::path(
     post,
     path = "/v1/analyses",
     tag = "analyses",
     params(UploadQuery),
     request_body(
-        description = "The profile and the analysis settings",
+        description = "The profile and the analysis settings; any form may be gzip (`Content-Encoding: gzip`)",
         content(
             (AnalysisRequest = "application/json", example = json!({
                 "profile": {

@@ -33,7 +33,7 @@ pub const MAX_NAME_CHARS: usize = 80;
         UploadQuery
     ),
     request_body(
-        description = "The profile and the analysis settings, as for /v1/analyses",
+        description = "The profile and the analysis settings, as for /v1/analyses; any form may be gzip (`Content-Encoding: gzip`)",
         content(
             (AnalysisRequest = "application/json"),
             (String = "text/csv"),

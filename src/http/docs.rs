@@ -17,7 +17,12 @@ use utoipa_axum::routes;
         title = "ridespec",
         description = "Road profile PSD (Welch), ISO 8608 class, IRI (ASTM E1926) and the ride response of a \
                        4-DOF half-car with wheelbase delay (Barbosa 2011, corrected), as JSON. Errors are \
-                       RFC 9457 application/problem+json.",
+                       RFC 9457 application/problem+json. Every request body (JSON, text, octet-stream or \
+                       multipart) may be sent with `Content-Encoding: gzip` (also `x-gzip`; a stream of \
+                       several members is read whole); the body limit (RIDESPEC_BODY_LIMIT_BYTES) holds \
+                       for the compressed and for the inflated bytes, so a body inflating past it is a 413 \
+                       while it streams. A corrupt gzip stream is a 400 and any other coding a 415, each \
+                       with `field: content-encoding`.",
         license(name = "MIT")
     ),
     tags(
@@ -72,10 +77,19 @@ pub(crate) struct UploadProblems;
 impl utoipa::IntoResponses for UploadProblems {
     fn responses() -> BTreeMap<String, RefOr<openapi::Response>> {
         problems(&[
-            ("400", "Malformed JSON or multipart"),
+            (
+                "400",
+                "Malformed JSON or multipart, or a corrupt gzip body (`field: content-encoding`)",
+            ),
             ("401", "Missing or wrong bearer token"),
-            ("413", "Body or sample count over the limit"),
-            ("415", "Unsupported media type"),
+            (
+                "413",
+                "Body (compressed or inflated) or sample count over the limit",
+            ),
+            (
+                "415",
+                "Unsupported media type, or a Content-Encoding other than gzip (`field: content-encoding`)",
+            ),
             ("422", "A value the analysis cannot accept"),
             ("503", "Saturated or timed out; see Retry-After"),
         ])
@@ -88,10 +102,16 @@ pub(crate) struct JsonProblems;
 impl utoipa::IntoResponses for JsonProblems {
     fn responses() -> BTreeMap<String, RefOr<openapi::Response>> {
         problems(&[
-            ("400", "Malformed JSON"),
+            (
+                "400",
+                "Malformed JSON, or a corrupt gzip body (`field: content-encoding`)",
+            ),
             ("401", "Missing or wrong bearer token"),
-            ("413", "Body over the limit"),
-            ("415", "Not JSON"),
+            ("413", "Body (compressed or inflated) over the limit"),
+            (
+                "415",
+                "Not JSON, or a Content-Encoding other than gzip (`field: content-encoding`)",
+            ),
             ("422", "Invalid parameters"),
             ("503", "Saturated or timed out; see Retry-After"),
         ])

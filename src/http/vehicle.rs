@@ -45,7 +45,7 @@ pub async fn presets() -> Json<Vec<Preset>> {
 
 /// The half-car's modal table: natural and damped frequencies, damping ratios, mode shapes.
 #[utoipa::path(post, path = "/v1/vehicle/modes", tag = "vehicle",
-    request_body(content = Option<ModesRequest>, description = "The vehicle (default `barbosa-2011`); an empty body is the default",
+    request_body(content = Option<ModesRequest>, description = "The vehicle (default `barbosa-2011`); an empty body is the default; may be gzip (`Content-Encoding: gzip`)",
         example = json!({"vehicle": {"preset": "barbosa-2011"}})),
     responses(
         (status = 200, description = "The modal table", body = ModesResponse),
@@ -73,7 +73,7 @@ pub async fn modes(
 
 /// Vertical and pitch inertance at each speed, with the ride response to a model road if given.
 #[utoipa::path(post, path = "/v1/vehicle/response", tag = "vehicle",
-    request_body(content = ResponseRequest, description = "Vehicle, speeds, grid and an optional model road",
+    request_body(content = ResponseRequest, description = "Vehicle, speeds, grid and an optional model road; may be gzip (`Content-Encoding: gzip`)",
         example = json!({
             "speeds_kmh": [25.6, 120],
             "frequency": {"min_hz": 0.5, "max_hz": 30, "points": 60, "scale": "log"},
