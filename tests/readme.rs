@@ -30,7 +30,7 @@ fn the_limits_table_states_the_checked_bounds() {
     let d = Settings::default();
     let rows = [
         format!(
-            "| request body | {} MiB (413 past it, while streaming) | `RIDESPEC_BODY_LIMIT_BYTES` |",
+            "| request body | {} MiB, a gzip body's compressed and inflated bytes alike (413 past it, while streaming) | `RIDESPEC_BODY_LIMIT_BYTES` |",
             DEFAULT_BODY_LIMIT_BYTES >> 20
         ),
         format!(
