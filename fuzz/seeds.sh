@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 root=..
 c=corpus
-mkdir -p "$c/text_reader" "$c/json_body" "$c/multipart" "$c/upload_reader"
+mkdir -p "$c/text_reader" "$c/json_body" "$c/multipart" "$c/upload_reader" "$c/gzip_body"
 
 # text_reader: <options byte><chunking byte><reading options byte><text>
 seed() { # name, options byte (octal), chunking byte (octal), file with the text[, reading byte (octal)]
@@ -107,4 +107,24 @@ useed crg_lrfi_v 002 005 "$root/tests/fixtures/handmade_straight.crg"
 useed crg_krbi 001 000 "$tmp/handmade_krbi.crg"
 useed crg_krbi_v 003 017 "$tmp/handmade_krbi.crg"
 useed text 000 000 "$tmp/sorel1"
-echo "seeds: $(ls "$c/text_reader" | wc -l) text_reader, $(ls "$c/json_body" | wc -l) json_body, $(ls "$c/multipart" | wc -l) multipart, $(ls "$c/upload_reader" | wc -l) upload_reader"
+# gzip_body: <form and mode byte><framing byte><position byte><body> (see the target's header):
+# mode 1 bodies (gzipped by the target and compared with the plain answer), a real gzip stream sent
+# as it is (mode 0), one to change a byte of (mode 2) and one to cut (mode 3).
+gseed() { # name, form+mode byte (octal), framing byte (octal), position byte (octal), file
+    { printf "\\$2\\$3\\$4"; cat "$5"; } >"$c/gzip_body/$1"
+}
+tail -c +3 "$c/multipart/bump_options" >"$tmp/multipart_body"
+gzip -9 -n -c "$tmp/sorel1" >"$tmp/sorel1.gz"
+gzip -9 -n -c "$c/json_body/analysis" >"$tmp/analysis.gz"
+gseed json_analysis 010 000 000 "$c/json_body/analysis"
+gseed csv_sorel1 011 007 000 "$tmp/sorel1"
+gseed erd_octet 012 000 000 "$tmp/sorel_profile_1_mm.erd"
+gseed multipart 013 005 000 "$tmp/multipart_body"
+gseed json_modes 014 000 000 "$c/json_body/modes"
+gseed json_response 015 003 000 "$c/json_body/response_class"
+gseed chart_csv 016 000 000 "$tmp/bump"
+gseed csv_gz_raw 001 011 000 "$tmp/sorel1.gz"
+gseed json_gz_raw 000 000 000 "$tmp/analysis.gz"
+gseed csv_flipped 021 000 200 "$tmp/sorel1"
+gseed json_cut 030 002 300 "$c/json_body/analysis"
+echo "seeds: $(ls "$c/text_reader" | wc -l) text_reader, $(ls "$c/json_body" | wc -l) json_body, $(ls "$c/multipart" | wc -l) multipart, $(ls "$c/upload_reader" | wc -l) upload_reader, $(ls "$c/gzip_body" | wc -l) gzip_body"
