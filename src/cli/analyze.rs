@@ -2,15 +2,23 @@
 //! ([`AnalysisInputs`]): any other file (delimited text, ERD or OpenCRG, detected from the
 //! content) reads as an upload with the flags as its query string, a JSON file as a JSON body with
 //! the flags beside it (an option in both is refused, as over HTTP).
+//!
+//! One file (or `-`) and no batch flag prints its report as one JSON document, as it always has;
+//! several inputs, a directory, `--ndjson`, `--jobs` or `--summary` run the batch
+//! ([`super::batch`]): one NDJSON line per input, each analysed by [`Analysis::report`] as the one
+//! file is.
 
 use crate::formats::upload::UploadReader;
 use crate::http::DEFAULT_MAX_SAMPLES;
-use crate::request::{parse_json, AnalysisInputs, RequestError, UploadQuery, VehicleSpec};
+use crate::request::{
+    parse_json, AnalysisInputs, QueryOptions, RequestError, UploadQuery, VehicleSpec,
+};
 use crate::spectral::iri::IriUnits;
+use crate::spectral::report::Report;
 use crate::spectral::{DistanceUnits, InvalidInput, Units};
 use clap::Args;
 use std::io::{Read, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Why `analyze` failed, as one line for stderr: the request path's refusal as over HTTP, with
 /// the flag that sets a limit where a limit was met.
@@ -20,6 +28,13 @@ pub enum CliError {
     Request(RequestError),
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// Arguments that do not go together (`--pretty` with NDJSON, `-` twice).
+    #[error("{0}")]
+    Usage(String),
+    /// A batch in which some inputs failed: each has its error line in the output, and the batch
+    /// went on past it.
+    #[error("{failed} of {total} inputs failed (each has an error line in the output)")]
+    Batch { failed: usize, total: usize },
 }
 
 fn request_message(e: &RequestError) -> String {
@@ -45,9 +60,24 @@ impl CliError {
 
 #[derive(Debug, Clone, Args)]
 pub struct AnalyzeArgs {
-    /// The profile: delimited text, ERD or OpenCRG (detected from the content), or a JSON analysis
-    /// request; `-` reads stdin.
-    pub file: PathBuf,
+    /// The profiles: files of delimited text, ERD or OpenCRG (detected from the content) or JSON
+    /// analysis requests; directories (their regular files, recursively, in byte order of their
+    /// paths, hidden ones skipped); `-` reads stdin. One file prints its report; more, or a
+    /// directory, print NDJSON (one line per input, in this order, with its `source`).
+    #[arg(required = true, value_name = "FILE|DIR|-")]
+    pub files: Vec<PathBuf>,
+    /// Print NDJSON, one line per input with its `source`, even for one file (implied by several
+    /// inputs, a directory, --jobs and --summary).
+    #[arg(long)]
+    pub ndjson: bool,
+    /// Inputs analysed at once (default: the available cores); implies --ndjson. Memory is about
+    /// this many times the largest input's.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
+    /// Each NDJSON line carries the compact summary (as `include=summary`) instead of the whole
+    /// report; implies --ndjson.
+    #[arg(long)]
+    pub summary: bool,
     /// Sample spacing (in --distance-units): required for one column of text; with stations, the
     /// spacing to resample at.
     #[arg(long)]
@@ -113,7 +143,7 @@ pub struct AnalyzeArgs {
     /// Most samples per track (as RIDESPEC_MAX_SAMPLES for the service).
     #[arg(long, default_value_t = DEFAULT_MAX_SAMPLES)]
     pub max_samples: usize,
-    /// Pretty-print the JSON.
+    /// Pretty-print the JSON of one report (not with NDJSON).
     #[arg(long)]
     pub pretty: bool,
 }
@@ -131,42 +161,20 @@ impl Default for AnalyzeArgs {
 
 const CHUNK: usize = 1 << 20;
 
-/// Analyse `args.file` and write the report's JSON to `out`.
+/// Analyse `args.files` and write to `out` the report's JSON (one file or `-`, no batch flag), or
+/// one NDJSON line per input (see [`super::batch`]).
 ///
 /// # Errors
-/// The input cannot be read; any refusal of the request path, with the same field and text as
-/// over HTTP (a resampling over `--max-samples` names `spacing_m`).
+/// One input: it cannot be read; any refusal of the request path, with the same field and text as
+/// over HTTP (a resampling over `--max-samples` names `spacing_m`). A batch: flags refused before
+/// any input is read; writing the output; [`CliError::Batch`] when an input failed (its error line
+/// written, the batch gone on).
 pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError> {
-    let mut input: Box<dyn Read> = if args.file.as_os_str() == "-" {
-        Box::new(std::io::stdin().lock())
-    } else {
-        Box::new(std::fs::File::open(&args.file).map_err(CliError::from_io)?)
-    };
-    let mut chunk = vec![0u8; CHUNK];
-    let first = read_some(&mut input, &mut chunk).map_err(CliError::from_io)?;
-    let starts_json = chunk[..first].iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
-    let mut query = query_of(args)?.options()?;
-    if let Some(v) = &args.vehicle {
-        query.settings.vehicle = Some(vehicle_arg(v)?);
+    if args.is_batch() {
+        return super::batch::run(args, out);
     }
-    let inputs = if starts_json {
-        let mut bytes = chunk[..first].to_vec();
-        input.read_to_end(&mut bytes).map_err(CliError::from_io)?;
-        AnalysisInputs::from_json(&bytes, &query, args.max_samples)?
-    } else {
-        let mut reader = UploadReader::with_options(args.max_samples, query.upload_options())
-            .map_err(RequestError::from)?;
-        reader.feed(&chunk[..first])?;
-        loop {
-            let n = read_some(&mut input, &mut chunk).map_err(CliError::from_io)?;
-            if n == 0 {
-                break;
-            }
-            reader.feed(&chunk[..n])?;
-        }
-        AnalysisInputs::from_upload(reader, None, &query, args.max_samples)?
-    };
-    let report = inputs.analyze()?;
+    let mut input = open(&args.files[0])?;
+    let report = Analysis::new(args)?.report(&mut input)?;
     let json = if args.pretty {
         serde_json::to_vec_pretty(&report)
     } else {
@@ -178,7 +186,81 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
     Ok(())
 }
 
-fn read_some(input: &mut impl Read, buf: &mut [u8]) -> std::io::Result<usize> {
+impl AnalyzeArgs {
+    /// Whether the output is NDJSON: several inputs, a directory, or a batch flag. `--jobs` is
+    /// one, so that a survey shard of a single file (`--jobs N FILE`) still writes its line with
+    /// its `source`.
+    pub fn is_batch(&self) -> bool {
+        self.ndjson
+            || self.summary
+            || self.jobs.is_some()
+            || self.files.len() != 1
+            || (self.files[0].as_os_str() != "-" && self.files[0].is_dir())
+    }
+}
+
+/// A file, or standard input for `-`.
+pub(crate) fn open(path: &Path) -> Result<Box<dyn Read + '_>, CliError> {
+    Ok(if path.as_os_str() == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        Box::new(std::fs::File::open(path).map_err(CliError::from_io)?)
+    })
+}
+
+/// The flags, checked once, as the query string (and vehicle) every input is analysed with.
+#[derive(Debug)]
+pub(crate) struct Analysis {
+    query: QueryOptions,
+    max_samples: usize,
+}
+
+impl Analysis {
+    /// # Errors
+    /// A flag the request path refuses; a `--vehicle` file that cannot be read.
+    pub(crate) fn new(args: &AnalyzeArgs) -> Result<Self, CliError> {
+        let mut query = query_of(args)?.options()?;
+        if let Some(v) = &args.vehicle {
+            query.settings.vehicle = Some(vehicle_arg(v)?);
+        }
+        Ok(Self {
+            query,
+            max_samples: args.max_samples,
+        })
+    }
+
+    /// The report of one input, through the one request path: a JSON request when its first
+    /// non-blank byte is `{`, else an upload streamed into the reader a chunk at a time.
+    ///
+    /// # Errors
+    /// The input cannot be read; any refusal of the request path.
+    pub(crate) fn report(&self, input: &mut dyn Read) -> Result<Report, CliError> {
+        let (query, max_samples) = (&self.query, self.max_samples);
+        let mut chunk = vec![0u8; CHUNK];
+        let first = read_some(input, &mut chunk).map_err(CliError::from_io)?;
+        let starts_json = chunk[..first].iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
+        let inputs = if starts_json {
+            let mut bytes = chunk[..first].to_vec();
+            input.read_to_end(&mut bytes).map_err(CliError::from_io)?;
+            AnalysisInputs::from_json(&bytes, query, max_samples)?
+        } else {
+            let mut reader = UploadReader::with_options(max_samples, query.upload_options())
+                .map_err(RequestError::from)?;
+            reader.feed(&chunk[..first])?;
+            loop {
+                let n = read_some(input, &mut chunk).map_err(CliError::from_io)?;
+                if n == 0 {
+                    break;
+                }
+                reader.feed(&chunk[..n])?;
+            }
+            AnalysisInputs::from_upload(reader, None, query, max_samples)?
+        };
+        Ok(inputs.analyze()?)
+    }
+}
+
+fn read_some(input: &mut (impl Read + ?Sized), buf: &mut [u8]) -> std::io::Result<usize> {
     loop {
         match input.read(buf) {
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,

@@ -3,6 +3,7 @@
 //! a `RIDESPEC_*` variable.
 
 pub mod analyze;
+mod batch;
 pub mod serve;
 
 pub use analyze::{analyze, AnalyzeArgs, CliError};
@@ -30,7 +31,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the HTTP service (the default).
     Serve(ServeArgs),
-    /// Analyse a profile file (or `-` for standard input) and print the JSON of `POST /v1/analyses`.
+    /// Analyse a profile file (or `-` for standard input) and print the JSON of `POST /v1/analyses`;
+    /// several files or a directory: one NDJSON line per input, analysed in parallel.
     Analyze(AnalyzeArgs),
     /// Print the OpenAPI document.
     Openapi,

@@ -13,7 +13,7 @@ type Flags<'a> = (Option<&'a str>, Option<&'a str>, Option<f64>);
 
 fn args(speeds_kmh: Option<&str>, speeds: Option<&str>, seat_x_m: Option<f64>) -> AnalyzeArgs {
     AnalyzeArgs {
-        file: format!("{MANIFEST}/{SOREL}").into(),
+        files: vec![format!("{MANIFEST}/{SOREL}").into()],
         speeds_kmh: speeds_kmh.map(Into::into),
         speeds: speeds.map(Into::into),
         seat_x_m,

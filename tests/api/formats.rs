@@ -12,7 +12,7 @@ const SOREL_IRI: f64 = 3.3355;
 
 fn cli(file: &str, crg_v_m: Option<&str>) -> Value {
     let args = AnalyzeArgs {
-        file: format!("{MANIFEST}/{file}").into(),
+        files: vec![format!("{MANIFEST}/{file}").into()],
         crg_v_m: crg_v_m.map(Into::into),
         max_samples: 1_000_000,
         ..AnalyzeArgs::default()

@@ -4,6 +4,7 @@
 
 mod helpers;
 
+mod batch;
 mod comfort;
 mod deploy;
 mod endpoints;

@@ -10,7 +10,7 @@ const SOREL: &str = "examples/profiles/sorel_profile_1.txt";
 /// The CLI's flags, all absent but the file's.
 fn args(file: &str) -> AnalyzeArgs {
     AnalyzeArgs {
-        file: format!("{MANIFEST}/{file}").into(),
+        files: vec![format!("{MANIFEST}/{file}").into()],
         max_samples: 1_000_000,
         ..AnalyzeArgs::default()
     }

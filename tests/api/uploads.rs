@@ -298,7 +298,7 @@ async fn the_cli_prints_what_the_api_returns() {
         .await
         .json();
     let args = AnalyzeArgs {
-        file: format!("{MANIFEST}/examples/profiles/sorel_profile_1.txt").into(),
+        files: vec![format!("{MANIFEST}/examples/profiles/sorel_profile_1.txt").into()],
         station: None,
         tracks: None,
         decimal: None,
@@ -327,7 +327,7 @@ fn the_cli_holds_a_resampling_to_max_samples() {
     ));
     std::fs::write(&file, "0 0\n0.1 0\n0.3 0\n100 0\n").unwrap();
     let args = AnalyzeArgs {
-        file: file.clone(),
+        files: vec![file.clone()],
         station: None,
         tracks: None,
         decimal: None,
@@ -458,7 +458,7 @@ async fn missing_interpolate_through_the_api_and_the_cli() {
         std::env::temp_dir().join(format!("ridespec-cli-missing-{}.csv", std::process::id()));
     std::fs::write(&file, table(true)).unwrap();
     let args = AnalyzeArgs {
-        file: file.clone(),
+        files: vec![file.clone()],
         station: Some("1".into()),
         tracks: Some("elev_m".into()),
         decimal: Some("point".into()),
