@@ -1,6 +1,7 @@
 # A survey analysed in shards: index i of the Job (JOB_COMPLETION_INDEX, 0 to completions - 1)
 # takes every SHARDS-th file of the survey volume starting at file i (files in byte order of
-# their names, at the top of the volume; dot-files and directories skipped), runs
+# their names, at the top of the volume; dot-files and directories skipped: for a flat survey the
+# files, in the order, that `ridespec analyze /survey` would take, which also recurses), runs
 #   ridespec analyze --jobs ANALYZE_JOBS FILE...
 # which writes one JSON line per input with its `source` (NDJSON), and keeps its output as
 # shard-<i>.ndjson on the results volume (written as .partial, renamed when the batch ends).

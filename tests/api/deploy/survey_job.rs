@@ -1,8 +1,10 @@
-//! The survey Job's shard script, run as the kubelet would for each index against a stand-in of
-//! the batch command: every survey file lands in exactly one shard's NDJSON, `--jobs` is the CPU
-//! limit, and a bad input fails its index with the exit code the pod failure policy stops on.
+//! The survey Job's shard script, run as the kubelet would for each index, against a stand-in of
+//! the batch command (which shows the arguments it was given: `--jobs` is the CPU limit) and
+//! against the real binary: every survey file lands in exactly one shard's NDJSON, the shards
+//! take the files `ridespec analyze DIR` takes from a flat survey, and a bad input fails its index
+//! with the exit code the pod failure policy stops on, its error line kept with the others.
 
-use super::{container, cpu_cores, environment, manifests};
+use super::{container, cpu_cores, environment, manifests, BIN};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -142,4 +144,136 @@ fn the_survey_job_puts_every_file_in_exactly_one_shard() {
     assert_eq!(fail_index["action"], "FailIndex");
     assert_eq!(fail_index["onExitCodes"]["values"], serde_json::json!([2]));
     assert_eq!(fail_index["onExitCodes"]["containerName"], c["name"]);
+}
+
+/// The lines of `shard-<index>.ndjson`.
+fn shard_lines(results: &Path, index: usize) -> Vec<Value> {
+    let out = results.join(format!("shard-{index}.ndjson"));
+    let text = std::fs::read_to_string(&out).unwrap_or_else(|e| panic!("{out:?}: {e}"));
+    text.lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn the_survey_job_runs_the_real_batch_over_every_file_once() {
+    let job = &manifests()["Job"];
+    let shards = job["spec"]["completions"].as_u64().unwrap() as usize;
+    let scratch =
+        Scratch(std::env::temp_dir().join(format!("ridespec-job-real-{}", std::process::id())));
+    let (survey, results, bin) = (
+        scratch.0.join("survey"),
+        scratch.0.join("results"),
+        scratch.0.join("bin"),
+    );
+    for d in [&survey, &results, &bin, &survey.join("subdir")] {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    std::os::unix::fs::symlink(BIN, bin.join("ridespec")).unwrap();
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/profiles/sorel_profile_1.txt"
+    );
+    let profile = std::fs::read(example).unwrap();
+    let files: BTreeSet<String> = (0..2 * shards + 3)
+        .map(|i| {
+            survey
+                .join(format!("road {i:02}.txt"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    for f in &files {
+        std::fs::write(f, &profile).unwrap();
+    }
+    // Not inputs, and not profiles: an error line if either were analysed.
+    std::fs::write(survey.join(".inventory"), "not a profile\n").unwrap();
+    std::fs::write(survey.join("subdir/README"), "not a profile\n").unwrap();
+    // What every line holds beside its source: the single-file report.
+    let report: Value = {
+        let out = Command::new(BIN)
+            .args(["analyze", example])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+
+    let mut seen = BTreeMap::new();
+    for index in 0..shards {
+        assert_eq!(
+            run_shard(job, index, &survey, &results, &bin),
+            0,
+            "shard {index}"
+        );
+        for mut line in shard_lines(&results, index) {
+            let source = line["source"].as_str().unwrap().to_string();
+            line.as_object_mut().unwrap().remove("source");
+            assert_eq!(line, report, "{source}");
+            assert!(
+                seen.insert(source.clone(), index).is_none(),
+                "{source} twice"
+            );
+        }
+    }
+    assert_eq!(seen.keys().cloned().collect::<BTreeSet<_>>(), files);
+
+    // The files the shards take, in their order, are those `ridespec analyze DIR` takes from a
+    // flat survey (subdir/README is the directory's own, deeper: the Job takes the top level).
+    std::fs::remove_file(survey.join("subdir/README")).unwrap();
+    let out = Command::new(BIN)
+        .args(["analyze", "--summary", survey.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let dir_sources: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<Value>(l).unwrap()["source"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    let mut by_shard: Vec<(usize, usize, &String)> = Vec::new();
+    for (k, source) in dir_sources.iter().enumerate() {
+        by_shard.push((k % shards, k / shards, source));
+    }
+    by_shard.sort();
+    let shard_order: Vec<String> = (0..shards)
+        .flat_map(|i| shard_lines(&results, i))
+        .map(|l| l["source"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(
+        shard_order,
+        by_shard
+            .iter()
+            .map(|(.., s)| (*s).clone())
+            .collect::<Vec<_>>(),
+        "shard i holds files i, i + SHARDS, ... of the directory's order"
+    );
+
+    // A bad input: its index exits 2 with the bad file's error line and every other line.
+    let bad = survey.join("bad.csv");
+    std::fs::write(&bad, "x\n").unwrap();
+    let statuses: Vec<i32> = (0..shards)
+        .map(|i| run_shard(job, i, &survey, &results, &bin))
+        .collect();
+    let failed: Vec<usize> = (0..shards).filter(|&i| statuses[i] == 2).collect();
+    assert_eq!(failed.len(), 1, "{statuses:?}");
+    assert!(statuses.iter().all(|&s| s == 0 || s == 2), "{statuses:?}");
+    let lines: Vec<Value> = (0..shards).flat_map(|i| shard_lines(&results, i)).collect();
+    assert_eq!(lines.len(), files.len() + 1, "every file has its line");
+    let errors: Vec<&Value> = lines.iter().filter(|l| l.get("error").is_some()).collect();
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0]["source"], bad.display().to_string());
+    assert_eq!(errors[0]["error"]["status"], 422);
+    assert!(shard_lines(&results, failed[0])
+        .iter()
+        .any(|l| l["source"] == bad.display().to_string()));
 }
