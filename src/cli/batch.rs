@@ -10,9 +10,10 @@
 //!   on past a bad input and ends with [`CliError::Batch`] (exit 2).
 //!
 //! The pool is `std::thread::scope` and two channels rather than rayon: the lines must leave in
-//! input order as they complete, with at most `jobs` inputs analysed or waiting to be written at
-//! once (memory bounded by jobs x the largest input, never by the batch), and that window is the
-//! whole scheduler; rayon's parallel iterators would need it all the same, plus a dependency.
+//! input order as they complete, with at most 2 x jobs inputs handed out past the last line written
+//! (jobs being analysed, the others' lines waiting in the reorder buffer: memory bounded by jobs x
+//! the largest input, never by the batch), and that window is the whole scheduler; rayon's
+//! parallel iterators would need it all the same, plus a dependency.
 
 use super::analyze::{open, Analysis, AnalyzeArgs, CliError};
 use crate::http::error::{AppError, Problem};
@@ -113,7 +114,7 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
         drop(done_tx);
         // Owns `work_tx`: on any return (the end, or an output error) the workers' channel
         // closes, so they finish their input and stop, and the scope ends.
-        write_in_order(work_tx, &done_rx, inputs.len(), jobs, out, &progress)
+        write_in_order(work_tx, &done_rx, inputs.len(), 2 * jobs, out, &progress)
     });
     progress.finish_and_clear();
     let failed = written?;
@@ -131,20 +132,22 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
 }
 
 /// Hand out input indices and write the lines in input order as they complete: an input is handed
-/// out only within `jobs` of the next line to write, so at most `jobs` inputs are being analysed
-/// or waiting in the reorder buffer. Returns the count of failed inputs.
+/// out only within `window` of the next line to write, so at most `window` inputs are being
+/// analysed or waiting in the reorder buffer. A window of twice the workers lets a worker that
+/// finished ahead of a slow input take the next ones rather than wait for it. Returns the count of
+/// failed inputs.
 fn write_in_order(
     work: Sender<usize>,
     done: &Receiver<(usize, Vec<u8>, bool)>,
     n: usize,
-    jobs: usize,
+    window: usize,
     out: &mut impl Write,
     progress: &ProgressBar,
 ) -> Result<usize, CliError> {
     let (mut sent, mut next, mut failed) = (0, 0, 0);
     let mut waiting = BTreeMap::new();
     while next < n {
-        while sent < n && sent < next + jobs {
+        while sent < n && sent < next + window {
             work.send(sent).expect("the workers wait for work");
             sent += 1;
         }
@@ -260,11 +263,11 @@ mod tests {
     use std::time::Duration;
 
     /// Workers that hold every input they are handed until no more come, then answer them last
-    /// first: the writer must hand out at most `jobs` beyond the next line to write, and still
+    /// first: the writer must hand out at most `window` beyond the next line to write, and still
     /// write in input order.
     #[test]
-    fn at_most_jobs_inputs_are_out_at_once_and_lines_leave_in_order() {
-        for (n, jobs) in [(10, 1), (10, 3), (7, 4), (3, 8)] {
+    fn at_most_window_inputs_are_out_at_once_and_lines_leave_in_order() {
+        for (n, window) in [(10, 1), (10, 3), (7, 4), (3, 8)] {
             let (work_tx, work_rx) = channel::<usize>();
             let (done_tx, done_rx) = channel();
             let worker = std::thread::spawn(move || {
@@ -284,11 +287,17 @@ mod tests {
                 most
             });
             let mut out = Vec::new();
-            let failed =
-                write_in_order(work_tx, &done_rx, n, jobs, &mut out, &ProgressBar::hidden())
-                    .unwrap();
+            let failed = write_in_order(
+                work_tx,
+                &done_rx,
+                n,
+                window,
+                &mut out,
+                &ProgressBar::hidden(),
+            )
+            .unwrap();
             let most = worker.join().unwrap();
-            assert_eq!(most, jobs.min(n), "n {n}, jobs {jobs}");
+            assert_eq!(most, window.min(n), "n {n}, window {window}");
             let want: String = (0..n).map(|i| format!("{i}\n")).collect();
             assert_eq!(String::from_utf8(out).unwrap(), want);
             assert_eq!(failed, n / 2, "the odd ones");
