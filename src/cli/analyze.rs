@@ -74,8 +74,9 @@ pub struct AnalyzeArgs {
     /// this many times the largest input's.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub jobs: Option<u32>,
-    /// Each NDJSON line carries the compact summary (as `include=summary`) instead of the whole
-    /// report; implies --ndjson.
+    /// Each NDJSON line carries the compact summary (profile, ISO 8608 class, IRI figures, modes,
+    /// RMS per speed, warnings: no spectra, no segments) instead of the whole report; implies
+    /// --ndjson.
     #[arg(long)]
     pub summary: bool,
     /// Sample spacing (in --distance-units): required for one column of text; with stations, the
