@@ -10,6 +10,7 @@ pub mod cli;
 pub mod close;
 pub mod formats;
 pub mod http;
+pub mod output;
 pub mod request;
 pub mod spectral;
 pub mod summary;

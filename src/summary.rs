@@ -111,7 +111,7 @@ fn mode(m: &Mode) -> ModeSummary {
 }
 
 /// The top-level sections of the report, by their JSON names.
-pub const SECTIONS: [&str; 8] = [
+pub const SECTIONS: [&str; 9] = [
     "profile",
     "psd",
     "iso8608",
@@ -119,6 +119,7 @@ pub const SECTIONS: [&str; 8] = [
     "vehicle",
     "modes",
     "responses",
+    "speed_sweep",
     "warnings",
 ];
 
@@ -187,6 +188,8 @@ pub fn shape(report: &Report, include: &Include) -> Result<serde_json::Value, se
                     "vehicle" => serde_json::to_value(report.vehicle)?,
                     "modes" => serde_json::to_value(&report.modes)?,
                     "responses" => serde_json::to_value(&report.responses)?,
+                    // `null` when no range was asked (`Output::check` refuses that first).
+                    "speed_sweep" => serde_json::to_value(&report.speed_sweep)?,
                     _ => serde_json::to_value(&report.warnings)?,
                 };
                 out.insert((*s).to_string(), v);

@@ -3,7 +3,7 @@
 //! them), so a value read back from a cell is the JSON's value to the last bit; an absent value
 //! (`null` in the JSON) is an empty cell.
 
-use crate::charts::{ContinuousIriSeries, SweepRow};
+use crate::output::Needs;
 use crate::spectral::{InvalidInput, Report};
 
 /// The tables, by their names in `table=`.
@@ -41,6 +41,15 @@ impl TableKind {
         }
     }
 
+    /// The report field this table needs that an analysis computes only when asked.
+    pub fn needs(self) -> Option<Needs> {
+        match self {
+            TableKind::ContinuousIri => Some(Needs::ContinuousIri),
+            TableKind::SpeedSweep => Some(Needs::SpeedSweep),
+            _ => None,
+        }
+    }
+
     /// The table named `name`.
     ///
     /// # Errors
@@ -58,15 +67,6 @@ impl TableKind {
                 )
             })
     }
-}
-
-/// One localized-roughness area (a row of `iri.localized_roughness.areas`, §1.10).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RoughArea {
-    pub start_m: f64,
-    pub end_m: f64,
-    pub length_m: f64,
-    pub max_m_per_km: f64,
 }
 
 /// A CSV document being written: the header, then rows of numbers.
@@ -129,30 +129,39 @@ pub fn bands(report: &Report) -> String {
     csv.finish()
 }
 
-/// The segment IRIs (the MRI with several tracks), then each track's when there are several.
-pub fn iri_segments(report: &Report) -> String {
-    let iri = &report.iri;
-    let many = iri.tracks.len() > 1;
-    let track_columns: Vec<String> = if many {
-        (1..=iri.tracks.len())
-            .map(|t| format!("track_{t}_m_per_km"))
-            .collect()
+/// Column names `track_1_<unit>`, ... for a report of several tracks; none for one track.
+fn track_columns(report: &Report, unit: &str) -> Vec<String> {
+    let tracks = report.iri.tracks.len();
+    if tracks > 1 {
+        (1..=tracks).map(|t| format!("track_{t}_{unit}")).collect()
     } else {
         Vec::new()
-    };
+    }
+}
+
+/// The segment IRIs (the MRI with several tracks; `in_per_mi` beside it when the report has
+/// it), then each track's when there are several.
+pub fn iri_segments(report: &Report) -> String {
+    let iri = &report.iri;
+    let in_per_mi = iri.segments.first().is_some_and(|s| s.in_per_mi.is_some());
+    let tracks = track_columns(report, "m_per_km");
     let mut header = vec!["start_m", "end_m", "m_per_km"];
-    header.extend(track_columns.iter().map(String::as_str));
+    if in_per_mi {
+        header.push("in_per_mi");
+    }
+    header.extend(tracks.iter().map(String::as_str));
     let mut csv = Csv::new(&header);
     for (i, s) in iri.segments.iter().enumerate() {
-        let tracks = iri
+        let each = iri
             .tracks
             .iter()
-            .filter(|_| many)
+            .filter(|_| !tracks.is_empty())
             .map(|t| t.segments.get(i).map(|s| s.m_per_km));
         csv.row(
             [Some(s.start_m), Some(s.end_m), Some(s.m_per_km)]
                 .into_iter()
-                .chain(tracks),
+                .chain(in_per_mi.then_some(s.in_per_mi))
+                .chain(each),
         );
     }
     csv.finish()
@@ -190,41 +199,77 @@ pub fn responses(report: &Report) -> String {
     csv.finish()
 }
 
-/// The continuous IRI: `station_m,m_per_km`.
+/// The continuous IRI at its stations (the continuous MRI with several tracks, then each
+/// track's), with `in_per_mi` beside it when the report has it.
 ///
 /// # Errors
-/// An [`InvalidInput`] when the stations and values differ in length.
-pub fn continuous_iri(c: &ContinuousIriSeries) -> Result<String, InvalidInput> {
-    if c.station_m.len() != c.m_per_km.len() {
-        return Err(InvalidInput::new(
-            "iri.continuous.m_per_km",
-            c.m_per_km.len(),
-            format!("values for {} stations", c.station_m.len()),
-        ));
+/// An [`InvalidInput`] for field `table` naming the option to set when the report has no
+/// continuous IRI (it is computed only when asked).
+pub fn continuous_iri(report: &Report) -> Result<String, InvalidInput> {
+    let Some(c) = &report.iri.continuous else {
+        return Err(Needs::ContinuousIri.refusal("table", TableKind::ContinuousIri.name()));
+    };
+    let tracks = track_columns(report, "m_per_km");
+    let mut header = vec!["station_m", "m_per_km"];
+    if c.in_per_mi.is_some() {
+        header.push("in_per_mi");
     }
-    let mut csv = Csv::new(&["station_m", "m_per_km"]);
-    for (x, v) in c.station_m.iter().zip(c.m_per_km) {
-        csv.row([Some(*x), Some(*v)]);
+    header.extend(tracks.iter().map(String::as_str));
+    let each: Vec<&[f64]> = report
+        .iri
+        .tracks
+        .iter()
+        .filter(|_| !tracks.is_empty())
+        .map(|t| t.continuous.as_ref().map_or(&[][..], |c| &c.m_per_km))
+        .collect();
+    let mut csv = Csv::new(&header);
+    for (i, (x, v)) in c.station_m.iter().zip(&c.m_per_km).enumerate() {
+        csv.row(
+            [Some(*x), Some(*v)]
+                .into_iter()
+                .chain(c.in_per_mi.as_ref().map(|m| m.get(i).copied()))
+                .chain(each.iter().map(|t| t.get(i).copied())),
+        );
     }
     Ok(csv.finish())
 }
 
-/// The rough areas: `start_m,end_m,length_m,max_m_per_km`.
-pub fn localized_roughness(areas: &[RoughArea]) -> String {
-    let mut csv = Csv::new(&["start_m", "end_m", "length_m", "max_m_per_km"]);
-    for a in areas {
-        csv.row([
-            Some(a.start_m),
-            Some(a.end_m),
-            Some(a.length_m),
-            Some(a.max_m_per_km),
-        ]);
+/// The rough areas of `iri.localized_roughness` (the continuous MRI's with several tracks),
+/// with `max_in_per_mi` when the report has it. Always in the report; as in the JSON, at most
+/// [`MAX_ROUGH_AREAS`](crate::spectral::iri::MAX_ROUGH_AREAS) areas are listed.
+pub fn localized_roughness(report: &Report) -> String {
+    let lr = &report.iri.localized_roughness;
+    let in_per_mi = lr.threshold_in_per_mi.is_some();
+    let mut header = vec!["start_m", "end_m", "length_m", "max_m_per_km"];
+    if in_per_mi {
+        header.push("max_in_per_mi");
+    }
+    let mut csv = Csv::new(&header);
+    for a in &lr.areas {
+        csv.row(
+            [
+                Some(a.start_m),
+                Some(a.end_m),
+                Some(a.length_m),
+                Some(a.max_m_per_km),
+            ]
+            .into_iter()
+            .chain(in_per_mi.then_some(a.max_in_per_mi)),
+        );
     }
     csv.finish()
 }
 
-/// The speed sweep, one row per speed, with the field names of the JSON.
-pub fn speed_sweep(rows: &[SweepRow]) -> String {
+/// The speed sweep, one row per speed, with the field names of the JSON (`null` figures are
+/// empty cells).
+///
+/// # Errors
+/// An [`InvalidInput`] for field `table` naming the option to set when the report has no sweep
+/// (it is computed only for a range of speeds).
+pub fn speed_sweep(report: &Report) -> Result<String, InvalidInput> {
+    let Some(rows) = &report.speed_sweep else {
+        return Err(Needs::SpeedSweep.refusal("table", TableKind::SpeedSweep.name()));
+    };
     let mut csv = Csv::new(&[
         "speed_kmh",
         "vertical_acceleration_rms_m_s2",
@@ -237,40 +282,34 @@ pub fn speed_sweep(rows: &[SweepRow]) -> String {
         "contact_loss_probability_rear",
     ]);
     for r in rows {
-        csv.row(
-            [
-                r.speed_kmh,
-                r.vertical_acceleration_rms_m_s2,
-                r.pitch_acceleration_rms_rad_s2,
-                r.weighted_vertical_rms_m_s2,
-                r.vibration_total_value_m_s2,
-                r.dlc_front,
-                r.dlc_rear,
-                r.contact_loss_probability_front,
-                r.contact_loss_probability_rear,
-            ]
-            .map(Some),
-        );
+        csv.row([
+            Some(r.speed_kmh),
+            r.vertical_acceleration_rms_m_s2,
+            r.pitch_acceleration_rms_rad_s2,
+            r.weighted_vertical_rms_m_s2,
+            r.vibration_total_value_m_s2,
+            r.dlc_front,
+            r.dlc_rear,
+            r.contact_loss_probability_front,
+            r.contact_loss_probability_rear,
+        ]);
     }
-    csv.finish()
+    Ok(csv.finish())
 }
 
-/// The table `kind` of `report`, for the tables the report carries today.
+/// The table `kind` of `report`.
 ///
 /// # Errors
-/// An [`InvalidInput`] for field `table` when the report does not carry that table yet
-/// (continuous IRI, localized roughness and the speed sweep are written from their own series by
-/// [`continuous_iri`], [`localized_roughness`] and [`speed_sweep`]).
+/// An [`InvalidInput`] for field `table` naming the option to set when the table is of a field
+/// the request did not ask for (see [`TableKind::needs`]).
 pub fn table(kind: TableKind, report: &Report) -> Result<String, InvalidInput> {
     match kind {
         TableKind::Psd => Ok(psd(report)),
         TableKind::Bands => Ok(bands(report)),
         TableKind::IriSegments => Ok(iri_segments(report)),
+        TableKind::ContinuousIri => continuous_iri(report),
+        TableKind::LocalizedRoughness => Ok(localized_roughness(report)),
         TableKind::Responses => Ok(responses(report)),
-        other => Err(InvalidInput::new(
-            "table",
-            other.name(),
-            "is not in this report (ask for the continuous IRI, roughness threshold or a speed range)",
-        )),
+        TableKind::SpeedSweep => speed_sweep(report),
     }
 }

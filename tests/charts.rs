@@ -2,12 +2,11 @@
 //! the report's JSON (serde_json, an independent writer of the same numbers), the ISO 8608 class
 //! bounds as the standard states them, and synthetic series whose marks are known.
 
-use ridespec::charts::{
-    self, ChartKind, ContinuousIriSeries, Frame, SweepRow, EMPHASIS, REFERENCE,
-};
+use ridespec::charts::{self, ChartKind, ContinuousIriSeries, Frame, EMPHASIS, REFERENCE};
 use ridespec::close::assert_close;
 use ridespec::formats::read_text;
-use ridespec::request::{AnalysisInputs, QueryOptions};
+use ridespec::request::{AnalysisInputs, QueryOptions, UploadQuery};
+use ridespec::spectral::sweep::SweepRow;
 use ridespec::spectral::Report;
 use ridespec::{summary, tables};
 use roxmltree::Document;
@@ -15,12 +14,31 @@ use roxmltree::Document;
 const SOURCE: &str = "sorel_profile_1.txt";
 
 fn sorel() -> Report {
+    sorel_with(&QueryOptions::default())
+}
+
+fn sorel_with(query: &QueryOptions) -> Report {
     let path = format!("{}/examples/profiles/{SOURCE}", env!("CARGO_MANIFEST_DIR"));
     let table = read_text(&std::fs::read(path).unwrap(), 1_000_000).unwrap();
-    AnalysisInputs::from_table(table, None, &QueryOptions::default(), 1_000_000)
+    AnalysisInputs::from_table(table, None, query, 1_000_000)
         .unwrap()
         .analyze()
         .unwrap()
+}
+
+/// The Sorel profile with the fields computed only when asked: the continuous IRI every 1 m
+/// (in/mi beside it, a 3 m/km threshold) and a sweep from 10 to 150 km/h; 10 km/h is below
+/// the profile's covered band, so the sweep's first row is `null`.
+fn sorel_asked() -> Report {
+    let query = UploadQuery {
+        iri_continuous_m: Some(1.0),
+        roughness_threshold_m_per_km: Some(3.0),
+        iri_units: Some(ridespec::spectral::iri::IriUnits::InPerMi),
+        speeds: Some("10:150:5".into()),
+        frequency_min_hz: Some(5.0),
+        ..UploadQuery::default()
+    };
+    sorel_with(&query.options().unwrap())
 }
 
 /// Keep every chart under target/charts/ for a person to look at.
@@ -264,10 +282,11 @@ fn continuous_iri_chart_shades_each_rough_area_and_draws_the_threshold() {
         station_m: &station,
         m_per_km: &values,
         threshold_m_per_km: 2.5,
+        areas_base_length_m: 7.62,
         areas: &areas,
     };
     let out = charts::continuous_iri_chart(&c, "synthetic").unwrap();
-    keep("continuous_iri", &out.svg);
+    keep("continuous_iri_synthetic", &out.svg);
     let doc = Document::parse(&out.svg).unwrap();
     assert_labels(
         &doc,
@@ -306,14 +325,14 @@ fn sweep() -> Vec<SweepRow> {
             let v = 10.0 * i as f64;
             SweepRow {
                 speed_kmh: v,
-                vertical_acceleration_rms_m_s2: 0.01 * v,
-                pitch_acceleration_rms_rad_s2: 0.002 * v,
-                weighted_vertical_rms_m_s2: 0.008 * v,
-                vibration_total_value_m_s2: 0.012 * v,
-                dlc_front: 0.001 * v,
-                dlc_rear: 0.0012 * v,
-                contact_loss_probability_front: 0.0,
-                contact_loss_probability_rear: 1e-300,
+                vertical_acceleration_rms_m_s2: Some(0.01 * v),
+                pitch_acceleration_rms_rad_s2: Some(0.002 * v),
+                weighted_vertical_rms_m_s2: Some(0.008 * v),
+                vibration_total_value_m_s2: Some(0.012 * v),
+                dlc_front: Some(0.001 * v),
+                dlc_rear: Some(0.0012 * v),
+                contact_loss_probability_front: Some(0.0),
+                contact_loss_probability_rear: Some(1e-300),
             }
         })
         .collect()
@@ -323,13 +342,87 @@ fn sweep() -> Vec<SweepRow> {
 fn speed_sweep_chart_draws_a_point_per_speed_for_each_figure() {
     let rows = sweep();
     let out = charts::speed_sweep_chart(&rows, "synthetic").unwrap();
-    keep("speed_sweep", &out.svg);
     let doc = Document::parse(&out.svg).unwrap();
     assert_labels(&doc, &["Speed (km/h)", "Acceleration (m/s²)", "DLC (–)"]);
     for i in 0..4 {
         assert_eq!(vertices(&doc, &hex(charts::colour(i))), rows.len() + LEGEND);
     }
     assert!(charts::speed_sweep_chart(&[], "x").is_err());
+}
+
+/// The JSON's numbers (not `null`) of `values`.
+fn numbers(values: &serde_json::Value) -> usize {
+    values
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v.is_f64())
+        .count()
+}
+
+#[test]
+fn the_reports_continuous_iri_and_sweep_are_drawn_a_mark_per_json_point() {
+    let report = sorel_asked();
+    let json = serde_json::to_value(&report).unwrap();
+
+    let out = charts::chart(ChartKind::ContinuousIri, &report, SOURCE).unwrap();
+    keep("continuous_iri", &out.svg);
+    let doc = Document::parse(&out.svg).unwrap();
+    assert_labels(
+        &doc,
+        &["Station (m)", "Continuous IRI (m/km)", "Threshold 3 m/km"],
+    );
+    let points = numbers(&json["iri"]["continuous"]["m_per_km"]);
+    assert!(points > 500, "{points}");
+    assert_eq!(vertices(&doc, &hex(charts::colour(0))), points + LEGEND);
+    let shaded = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("opacity") == Some("0.25"))
+        .count();
+    let areas = json["iri"]["localized_roughness"]["areas"]
+        .as_array()
+        .unwrap();
+    assert!(!areas.is_empty());
+    assert_eq!(shaded, areas.len());
+
+    let out = charts::chart(ChartKind::SpeedSweep, &report, SOURCE).unwrap();
+    keep("speed_sweep", &out.svg);
+    let doc = Document::parse(&out.svg).unwrap();
+    let rows = json["speed_sweep"].as_array().unwrap();
+    assert_eq!(rows.len(), 29);
+    assert!(
+        rows[0]["vibration_total_value_m_s2"].is_null(),
+        "{}",
+        rows[0]
+    );
+    for (i, field) in [
+        "vibration_total_value_m_s2",
+        "weighted_vertical_rms_m_s2",
+        "dlc_front",
+        "dlc_rear",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let column: serde_json::Value = rows.iter().map(|r| r[field].clone()).collect();
+        assert_eq!(
+            vertices(&doc, &hex(charts::colour(i))),
+            numbers(&column) + LEGEND,
+            "{field}"
+        );
+    }
+
+    // Not asked for: nothing to draw, saying which option to set.
+    let plain = sorel();
+    for (kind, option) in [
+        (ChartKind::ContinuousIri, "iri_continuous_m"),
+        (ChartKind::SpeedSweep, "speeds="),
+    ] {
+        match charts::chart(kind, &plain, SOURCE) {
+            Err(charts::ChartError::NoData(why)) => assert!(why.contains(option), "{why}"),
+            other => panic!("{kind:?}: {other:?}"),
+        }
+    }
 }
 
 /// Each CSV cell, read back, has the bits of the JSON's number, and the JSON's text.
@@ -432,24 +525,51 @@ fn csv_tables_equal_the_json_to_the_last_bit() {
 }
 
 #[test]
-fn series_tables_write_their_rows_exactly() {
-    let rows = sweep();
-    let csv = tables::speed_sweep(&rows);
-    let want: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| serde_json::json!(r.contact_loss_probability_rear))
-        .collect();
-    assert_column(&csv, "contact_loss_probability_rear", &want);
-    let areas = [tables::RoughArea {
-        start_m: 40.0,
-        end_m: 60.25,
-        length_m: 20.25,
-        max_m_per_km: 4.1,
-    }];
-    let csv = tables::localized_roughness(&areas);
-    assert_eq!(
-        csv,
-        "start_m,end_m,length_m,max_m_per_km\n40.0,60.25,20.25,4.1\n"
+fn the_asked_for_tables_equal_the_json_to_the_last_bit() {
+    let report = sorel_asked();
+    let json = serde_json::to_value(&report).unwrap();
+    let column = |rows: &serde_json::Value, k: &str| -> Vec<serde_json::Value> {
+        rows.as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r[k].clone())
+            .collect()
+    };
+    let c = tables::table(tables::TableKind::ContinuousIri, &report).unwrap();
+    assert!(
+        c.starts_with("station_m,m_per_km,in_per_mi\n"),
+        "{}",
+        &c[..40]
+    );
+    for k in ["station_m", "m_per_km", "in_per_mi"] {
+        assert_column(&c, k, json["iri"]["continuous"][k].as_array().unwrap());
+    }
+    let lr = tables::table(tables::TableKind::LocalizedRoughness, &report).unwrap();
+    let areas = &json["iri"]["localized_roughness"]["areas"];
+    for k in [
+        "start_m",
+        "end_m",
+        "length_m",
+        "max_m_per_km",
+        "max_in_per_mi",
+    ] {
+        assert_column(&lr, k, &column(areas, k));
+    }
+    let sweep = tables::table(tables::TableKind::SpeedSweep, &report).unwrap();
+    let rows = &json["speed_sweep"];
+    for k in rows[0].as_object().unwrap().keys() {
+        assert_column(&sweep, k, &column(rows, k));
+    }
+    // The first speed is below the covered band: its figures are empty cells.
+    assert!(
+        sweep.lines().nth(1).unwrap().starts_with("10.0,,"),
+        "{sweep}"
+    );
+    let seg = tables::table(tables::TableKind::IriSegments, &report).unwrap();
+    assert_column(
+        &seg,
+        "in_per_mi",
+        &column(&json["iri"]["segments"], "in_per_mi"),
     );
 }
 

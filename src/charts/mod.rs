@@ -12,9 +12,10 @@ pub mod road;
 pub use plot::{
     line_chart, render, Axes, Axis, Frame, LegendAt, Mark, Panel, Rendered, Scale, Series,
 };
-pub use ride::{acceleration_chart, inertance_chart, speed_sweep_chart, SweepRow};
+pub use ride::{acceleration_chart, inertance_chart, speed_sweep_chart};
 pub use road::{continuous_iri_chart, iri_chart, psd_chart, ContinuousIriSeries};
 
+use crate::output::Needs;
 use crate::spectral::Report;
 use plotters::style::RGBColor;
 
@@ -85,6 +86,15 @@ impl ChartKind {
         }
     }
 
+    /// The report field this chart needs that an analysis computes only when asked.
+    pub fn needs(self) -> Option<Needs> {
+        match self {
+            ChartKind::ContinuousIri => Some(Needs::ContinuousIri),
+            ChartKind::SpeedSweep => Some(Needs::SpeedSweep),
+            _ => None,
+        }
+    }
+
     /// The kind named `name`, or an error naming the kinds.
     ///
     /// # Errors
@@ -106,23 +116,37 @@ impl ChartKind {
 
 /// The chart `kind` of `report`, titled with `source` (the input's name).
 ///
-/// Continuous IRI and the speed sweep are drawn from series the report does not carry yet
-/// ([`continuous_iri_chart`], [`speed_sweep_chart`]): for those this answers
-/// [`ChartError::NoData`] until the report has them.
-///
 /// # Errors
-/// [`ChartError::NoData`] when the report has nothing the chart draws.
+/// [`ChartError::NoData`] when the report has nothing the chart draws: for the continuous IRI
+/// and the speed sweep, when the request did not ask for them ([`ChartKind::needs`] says which
+/// option to set).
 pub fn chart(kind: ChartKind, report: &Report, source: &str) -> Result<Rendered, ChartError> {
     match kind {
         ChartKind::Psd => psd_chart(report, source),
         ChartKind::Iri => iri_chart(report, source),
         ChartKind::Inertance => inertance_chart(report, source),
         ChartKind::Acceleration => acceleration_chart(report, source),
-        ChartKind::ContinuousIri => Err(ChartError::NoData(
-            "the report carries no continuous IRI (ask for iri.continuous)".into(),
-        )),
-        ChartKind::SpeedSweep => Err(ChartError::NoData(
-            "the report carries no speed sweep (give speeds as a range)".into(),
-        )),
+        ChartKind::ContinuousIri => {
+            let Some(c) = &report.iri.continuous else {
+                return Err(ChartError::NoData(Needs::ContinuousIri.how().into()));
+            };
+            let lr = &report.iri.localized_roughness;
+            let areas: Vec<[f64; 2]> = lr.areas.iter().map(|a| [a.start_m, a.end_m]).collect();
+            continuous_iri_chart(
+                &ContinuousIriSeries {
+                    base_length_m: c.base_length_m,
+                    station_m: &c.station_m,
+                    m_per_km: &c.m_per_km,
+                    threshold_m_per_km: lr.threshold_m_per_km,
+                    areas_base_length_m: lr.base_length_m,
+                    areas: &areas,
+                },
+                source,
+            )
+        }
+        ChartKind::SpeedSweep => match &report.speed_sweep {
+            Some(rows) => speed_sweep_chart(rows, source),
+            None => Err(ChartError::NoData(Needs::SpeedSweep.how().into())),
+        },
     }
 }

@@ -4,6 +4,7 @@ use super::plot::{render, Axes, Axis, LegendAt, Mark, Panel, Rendered, Scale, Se
 use super::road::short;
 use super::{colour, ChartError};
 use crate::spectral::response::SpeedResponse;
+use crate::spectral::sweep::SweepRow;
 use crate::spectral::Report;
 
 const FREQUENCY: &str = "Frequency f (Hz)";
@@ -124,24 +125,8 @@ pub fn acceleration_chart(report: &Report, source: &str) -> Result<Rendered, Cha
     )
 }
 
-/// One speed of a sweep (a row of the report's `speed_sweep`, §1.9): the chart draws comfort
-/// and DLC; the CSV table writes every field.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SweepRow {
-    pub speed_kmh: f64,
-    pub vertical_acceleration_rms_m_s2: f64,
-    pub pitch_acceleration_rms_rad_s2: f64,
-    /// Frequency-weighted vertical RMS a_wz (m/s²), ISO 2631-1.
-    pub weighted_vertical_rms_m_s2: f64,
-    /// Vibration total value a_v (m/s²), ISO 2631-1.
-    pub vibration_total_value_m_s2: f64,
-    pub dlc_front: f64,
-    pub dlc_rear: f64,
-    pub contact_loss_probability_front: f64,
-    pub contact_loss_probability_rear: f64,
-}
-
-/// Comfort (a_v and a_wz) and the dynamic load coefficients, front and rear, against speed.
+/// Comfort (a_v and a_wz) and the dynamic load coefficients, front and rear, against speed: the
+/// rows of the report's `speed_sweep`.
 ///
 /// # Errors
 /// [`ChartError::NoData`] when the sweep is empty.
@@ -149,11 +134,15 @@ pub fn speed_sweep_chart(sweep: &[SweepRow], source: &str) -> Result<Rendered, C
     if sweep.is_empty() {
         return Err(ChartError::NoData("the speed sweep is empty".into()));
     }
-    let line = |i: usize, name: &str, f: fn(&SweepRow) -> f64| Series {
+    // A `null` figure (a speed the road's band does not cover) breaks the line there.
+    let line = |i: usize, name: &str, f: fn(&SweepRow) -> Option<f64>| Series {
         name: Some(name.into()),
         colour: colour(i),
         mark: Mark::Line {
-            points: sweep.iter().map(|p| (p.speed_kmh, f(p))).collect(),
+            points: sweep
+                .iter()
+                .map(|p| (p.speed_kmh, f(p).unwrap_or(f64::NAN)))
+                .collect(),
             width: 2,
         },
     };

@@ -214,6 +214,9 @@ pub struct ContinuousIriSeries<'a> {
     pub station_m: &'a [f64],
     pub m_per_km: &'a [f64],
     pub threshold_m_per_km: f64,
+    /// The base length of the continuous IRI the areas were found on (m): localized roughness
+    /// may be asked on another base than the series drawn.
+    pub areas_base_length_m: f64,
     /// `[start_m, end_m]` of each area above the threshold.
     pub areas: &'a [[f64; 2]],
 }
@@ -261,9 +264,14 @@ pub fn continuous_iri_chart(c: &ContinuousIriSeries, source: &str) -> Result<Ren
             },
         },
     ];
+    let areas_base = if c.areas_base_length_m == c.base_length_m {
+        String::new()
+    } else {
+        format!(" (on a {} m base)", short(c.areas_base_length_m))
+    };
     let axes = Axes {
         caption: format!(
-            "{} m base length, areas above {} m/km shaded",
+            "{} m base length, areas above {} m/km shaded{areas_base}",
             short(c.base_length_m),
             short(c.threshold_m_per_km)
         ),

@@ -1,0 +1,333 @@
+//! What an analysis answers, apart from any transport: the JSON report (whole, as its summary, or
+//! some of its sections: `include=`), or one of its CSV tables (`table=` with `Accept: text/csv`).
+//! These are output options: they shape the one report, never what is computed, so they are not
+//! analysis settings (not in a JSON body, not in a multipart `options` part) and are read from the
+//! query string beside [`UploadQuery`](crate::request::UploadQuery).
+//!
+//! Two report fields are computed only when asked (the continuous IRI and the speed sweep): a
+//! table, a chart or a section of them is refused, naming the option to set ([`Needs`]), before
+//! any work.
+
+use crate::spectral::{AnalysisOptions, InvalidInput};
+use crate::summary::Include;
+use crate::tables::TableKind;
+use serde::Deserialize;
+use utoipa::openapi::schema::{ObjectBuilder, Type};
+
+/// A report field an analysis computes only when the request asks for it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    /// `iri.continuous`: asked by `iri_continuous_m` (query) or `iri.continuous` (JSON).
+    ContinuousIri,
+    /// `speed_sweep`: asked by a range of speeds, `speeds` (query or JSON).
+    SpeedSweep,
+}
+
+impl Needs {
+    /// Whether `options` ask for it.
+    pub fn asked(self, options: &AnalysisOptions) -> bool {
+        match self {
+            Needs::ContinuousIri => options.iri_continuous.is_some(),
+            Needs::SpeedSweep => options.speed_sweep.is_some(),
+        }
+    }
+
+    /// What it is and how to ask for it, in every request form.
+    pub fn how(self) -> &'static str {
+        match self {
+            Needs::ContinuousIri => {
+                "the continuous IRI, which is computed only when asked: set iri_continuous_m \
+                 (the step in m, e.g. iri_continuous_m=1) in the query, or \"iri\": \
+                 {\"continuous\": {}} in a JSON body"
+            }
+            Needs::SpeedSweep => {
+                "a speed sweep, which is computed only for a range of speeds: set \
+                 speeds=from:to:step (e.g. speeds=20:120:5) in the query, or \"speeds\": \
+                 {\"from_kmh\": 20, \"to_kmh\": 120, \"step_kmh\": 5} in a JSON body"
+            }
+        }
+    }
+
+    /// The 422 of `field` = `value` (a table, a chart, a section) that needs this.
+    pub fn refusal(self, field: &str, value: &str) -> InvalidInput {
+        InvalidInput::new(field, value, format!("needs {}", self.how()))
+    }
+}
+
+/// The output options of `POST /v1/analyses`, from its query string.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Deserialize, utoipa::IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct OutputQuery {
+    /// One table of the report as `text/csv` (with `Accept: text/csv`, `text/*`, `*/*` or no
+    /// Accept; refused beside an Accept that does not take text/csv): a header row with the unit
+    /// in each column name, then one row per value, numbers in their shortest round-trip form
+    /// (the JSON's digits), `null` as an empty cell. `continuous_iri` needs
+    /// `iri_continuous_m`, `speed_sweep` a range of `speeds`.
+    #[param(schema_with = table_name_schema)]
+    pub table: Option<String>,
+    /// The JSON's shape: `summary` (the figures a dashboard tile shows, under 4 KB: profile,
+    /// ISO 8608 without its bands, IRI without segments, modes, and per speed the RMS, comfort
+    /// and DLC figures as columns), or a comma-separated list of top-level sections (`profile`,
+    /// `psd`, `iso8608`, `iri`, `vehicle`, `modes`, `responses`, `speed_sweep`, `warnings`).
+    /// Default: the whole report.
+    pub include: Option<String>,
+}
+
+fn table_name_schema() -> ObjectBuilder {
+    ObjectBuilder::new()
+        .schema_type(Type::String)
+        .enum_values(Some(TableKind::ALL.iter().map(|k| k.name())))
+        .description(Some("A table of the report, answered as text/csv."))
+}
+
+/// The media ranges of an `Accept` header, with their qualities.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Accept {
+    /// (type, subtype, q), lower case; `None` for no header (anything is acceptable).
+    ranges: Option<Vec<(String, String, f32)>>,
+}
+
+impl Accept {
+    /// The ranges of `header` (`None`: no Accept header). A range that does not parse is
+    /// ignored, as is an empty header.
+    pub fn parse(header: Option<&str>) -> Self {
+        let Some(header) = header.filter(|h| !h.trim().is_empty()) else {
+            return Self { ranges: None };
+        };
+        let ranges = header
+            .split(',')
+            .filter_map(|range| {
+                let mut parts = range.split(';');
+                let (ty, sub) = parts.next()?.trim().split_once('/')?;
+                let q = parts
+                    .filter_map(|p| p.trim().split_once('='))
+                    .find(|(k, _)| k.trim().eq_ignore_ascii_case("q"))
+                    .map_or(Some(1.0), |(_, v)| v.trim().parse::<f32>().ok())?;
+                Some((
+                    ty.trim().to_ascii_lowercase(),
+                    sub.trim().to_ascii_lowercase(),
+                    q.clamp(0.0, 1.0),
+                ))
+            })
+            .collect();
+        Self {
+            ranges: Some(ranges),
+        }
+    }
+
+    /// The quality of `ty/sub` (lower case): that of the most specific range matching it, 0 when
+    /// none does, 1 without an Accept header.
+    pub fn quality(&self, ty: &str, sub: &str) -> f32 {
+        let Some(ranges) = &self.ranges else {
+            return 1.0;
+        };
+        ranges
+            .iter()
+            .filter_map(|(t, s, q)| {
+                let specificity = match (t.as_str(), s.as_str()) {
+                    (t, s) if t == ty && s == sub => 3,
+                    (t, "*") if t == ty => 2,
+                    ("*", "*") => 1,
+                    _ => return None,
+                };
+                Some((specificity, *q))
+            })
+            .max_by(|a, b| a.0.cmp(&b.0))
+            .map_or(0.0, |(_, q)| q)
+    }
+
+    /// Whether `ty/sub` is acceptable.
+    pub fn takes(&self, ty: &str, sub: &str) -> bool {
+        self.quality(ty, sub) > 0.0
+    }
+}
+
+/// What `POST /v1/analyses` answers.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Output {
+    /// The report as JSON, shaped by `include`.
+    Json(Include),
+    /// One table as CSV.
+    Table(TableKind),
+}
+
+impl Output {
+    /// The answer the query's output options and the Accept header ask for:
+    /// * `table=` gives that table, when Accept takes `text/csv`; with an Accept that does not
+    ///   (`application/json`) it is a 422 naming `table`, as is `table=` beside `include=`;
+    /// * no `table=`: the JSON, shaped by `include=`; but an Accept that takes `text/csv` and
+    ///   not JSON is a 422 naming `table` and listing the tables. Any other Accept gets the JSON,
+    ///   as before there were tables.
+    ///
+    /// # Errors
+    /// An [`InvalidInput`] naming `table` or `include` and the value.
+    pub fn resolve(query: &OutputQuery, accept: &Accept) -> Result<Self, InvalidInput> {
+        let csv = accept.takes("text", "csv");
+        let json = accept.takes("application", "json");
+        match (&query.table, &query.include) {
+            (Some(_), Some(include)) => Err(InvalidInput::new(
+                "include",
+                include,
+                "shapes the JSON report; table= answers one table as CSV: give one of them",
+            )),
+            (Some(table), None) => {
+                let kind = TableKind::parse(table)?;
+                if csv {
+                    Ok(Output::Table(kind))
+                } else {
+                    Err(InvalidInput::new(
+                        "table",
+                        table,
+                        "is answered as text/csv, which this request's Accept header does not \
+                         take: send Accept: text/csv (or drop table= for the JSON report)",
+                    ))
+                }
+            }
+            (None, include) => {
+                if csv && !json && accept.ranges.is_some() {
+                    return Err(InvalidInput::new(
+                        "table",
+                        "(none)",
+                        format!(
+                            "Accept: text/csv answers one table: give table= one of {}",
+                            table_names()
+                        ),
+                    ));
+                }
+                Ok(Output::Json(Include::parse(
+                    include.as_deref().unwrap_or(""),
+                )?))
+            }
+        }
+    }
+
+    /// The report field this answer needs that is computed only when asked, if any.
+    pub fn needs(&self) -> Option<(Needs, &'static str, &'static str)> {
+        match self {
+            Output::Table(kind) => kind.needs().map(|n| (n, "table", kind.name())),
+            Output::Json(Include::Sections(s)) if s.contains(&"speed_sweep") => {
+                Some((Needs::SpeedSweep, "include", "speed_sweep"))
+            }
+            Output::Json(_) => None,
+        }
+    }
+
+    /// Refuse, before the analysis, an answer of a field the request did not ask for.
+    ///
+    /// # Errors
+    /// An [`InvalidInput`] naming `table` (or `include`), the value and the option to set.
+    pub fn check(&self, options: &AnalysisOptions) -> Result<(), InvalidInput> {
+        match self.needs() {
+            Some((needs, field, value)) if !needs.asked(options) => {
+                Err(needs.refusal(field, value))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The tables' names, comma-separated.
+pub fn table_names() -> String {
+    TableKind::ALL
+        .iter()
+        .map(|k| k.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn resolve(table: Option<&str>, include: Option<&str>, accept: Option<&str>) -> Output {
+        try_resolve(table, include, accept).unwrap()
+    }
+
+    fn try_resolve(
+        table: Option<&str>,
+        include: Option<&str>,
+        accept: Option<&str>,
+    ) -> Result<Output, InvalidInput> {
+        let q = OutputQuery {
+            table: table.map(String::from),
+            include: include.map(String::from),
+        };
+        Output::resolve(&q, &Accept::parse(accept))
+    }
+
+    #[test]
+    fn accept_takes_the_most_specific_range() {
+        let a = Accept::parse(Some("text/*;q=0.5, text/csv;q=0, */*"));
+        assert_eq!(a.quality("text", "csv"), 0.0);
+        assert_eq!(a.quality("text", "plain"), 0.5);
+        assert_eq!(a.quality("application", "json"), 1.0);
+        assert_eq!(Accept::parse(None).quality("text", "csv"), 1.0);
+        assert_eq!(Accept::parse(Some("")).quality("text", "csv"), 1.0);
+        assert_eq!(
+            Accept::parse(Some("application/json")).quality("text", "csv"),
+            0.0
+        );
+        assert_eq!(
+            Accept::parse(Some("Text/CSV ; Q=0.3")).quality("text", "csv"),
+            0.3
+        );
+    }
+
+    #[test]
+    fn a_table_is_csv_and_the_rest_json() {
+        let psd = Output::Table(TableKind::Psd);
+        assert_eq!(resolve(Some("psd"), None, Some("text/csv")), psd);
+        assert_eq!(resolve(Some("psd"), None, None), psd);
+        assert_eq!(resolve(Some("psd"), None, Some("*/*")), psd);
+        assert_eq!(resolve(None, None, None), Output::Json(Include::Full));
+        assert_eq!(
+            resolve(None, Some("summary"), Some("application/json")),
+            Output::Json(Include::Summary)
+        );
+        // Accept of neither keeps the JSON, as before tables existed.
+        assert_eq!(
+            resolve(None, None, Some("image/png")),
+            Output::Json(Include::Full)
+        );
+        assert_eq!(
+            resolve(None, None, Some("text/csv, application/json;q=0.5")),
+            Output::Json(Include::Full)
+        );
+    }
+
+    #[test]
+    fn bad_output_options_name_their_field() {
+        let field = |t, i, a| try_resolve(t, i, a).unwrap_err();
+        let e = field(None, None, Some("text/csv"));
+        assert_eq!(e.field, "table");
+        assert!(e.message.contains("speed_sweep"), "{}", e.message);
+        let e = field(Some("nope"), None, Some("text/csv"));
+        assert_eq!((e.field.as_str(), e.value.as_str()), ("table", "nope"));
+        let e = field(Some("psd"), None, Some("application/json"));
+        assert_eq!((e.field.as_str(), e.value.as_str()), ("table", "psd"));
+        let e = field(Some("psd"), Some("summary"), Some("text/csv"));
+        assert_eq!(e.field, "include");
+        let e = field(None, Some("psd,nope"), None);
+        assert_eq!((e.field.as_str(), e.value.as_str()), ("include", "nope"));
+    }
+
+    #[test]
+    fn fields_computed_on_request_must_be_asked_for() {
+        let options = AnalysisOptions::default();
+        let e = Output::Table(TableKind::ContinuousIri)
+            .check(&options)
+            .unwrap_err();
+        assert_eq!(e.field, "table");
+        assert!(e.message.contains("iri_continuous_m"), "{}", e.message);
+        let e = Output::Json(Include::parse("iri,speed_sweep").unwrap())
+            .check(&options)
+            .unwrap_err();
+        assert_eq!(
+            (e.field.as_str(), e.value.as_str()),
+            ("include", "speed_sweep")
+        );
+        assert!(e.message.contains("speeds=20:120:5"), "{}", e.message);
+        assert!(Output::Table(TableKind::Psd).check(&options).is_ok());
+    }
+}
