@@ -8,12 +8,16 @@ use super::docs::UploadProblems;
 use super::error::AppError;
 use super::{json_bytes, AppState};
 use crate::formats::upload::UploadReader;
+use crate::output::{Accept, Output, OutputQuery};
 use crate::request::{
-    AnalysisInputs, AnalysisRequest, AnalysisSettings, QueryOptions, UploadQuery,
+    split_query, AnalysisInputs, AnalysisRequest, AnalysisSettings, QueryOptions, UploadQuery,
 };
 use crate::spectral::{InvalidInput, Report};
+use crate::summary::{self, Include};
+use crate::tables;
 use axum::extract::{FromRequest, Multipart, Request, State};
-use axum::response::Response;
+use axum::http::{header, HeaderMap, HeaderValue};
+use axum::response::{IntoResponse, Response};
 use utoipa::ToSchema;
 
 /// A multipart upload: the profile as a file, its options as JSON.
@@ -54,7 +58,7 @@ pub struct ProfileFile(Vec<u8>);
     post,
     path = "/v1/analyses",
     tag = "analyses",
-    params(UploadQuery),
+    params(OutputQuery, UploadQuery),
     request_body(
         description = "The profile and the analysis settings",
         content(
@@ -73,23 +77,31 @@ pub struct ProfileFile(Vec<u8>);
         )
     ),
     responses(
-        (status = 200, description = "The analysis", body = Report),
+        (status = 200, description = "The analysis: the report as JSON (`include=` shapes it: \
+            `summary`, or a list of sections), or with `table=` and `Accept: text/csv` one of its \
+            tables as CSV (a header row with the unit in each column name)",
+            content(
+                (Report = "application/json"),
+                (String = "text/csv", example = json!("spatial_frequency_cpm,gd_m3\n0.0,1.2e-9\n0.0078125,0.00034\n")),
+            )
+        ),
         UploadProblems,
     )
 )]
 pub async fn create(State(state): State<AppState>, req: Request) -> Result<Response, AppError> {
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
-    let query = parse_query(req.uri().query())?.options()?;
+    let (output, query) = parse_query(req.uri().query(), req.headers())?;
+    let query = query.options()?;
     let upload = read_upload(&state, req, &query).await?;
-    let (body, samples) = state
+    let answer = state
         .compute
         .run(&admission, move || {
-            analyse_to_json(upload, &query, max_samples)
+            analyse(upload, &query, &output, max_samples)
         })
         .await??;
-    metrics::counter!("ridespec_samples_analysed_total").increment(samples as u64);
-    Ok(json_bytes(body))
+    metrics::counter!("ridespec_samples_analysed_total").increment(answer.samples as u64);
+    Ok(answer.into_response())
 }
 
 /// The body of an analysis request (any of its forms) read off the wire.
@@ -146,21 +158,86 @@ impl Upload {
     }
 }
 
-/// The report as JSON, and the samples analysed (all tracks).
-fn analyse_to_json(
-    upload: Upload,
-    query: &QueryOptions,
-    max_samples: usize,
-) -> Result<(Vec<u8>, usize), AppError> {
-    let inputs = upload.into_inputs(query, max_samples)?;
-    let report = inputs.analyze()?;
-    let json = serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))?;
-    Ok((json, inputs.samples()))
+/// The answer of an analysis: its body, as `output` asked, and the samples analysed (all tracks).
+struct Answer {
+    body: Vec<u8>,
+    table: Option<tables::TableKind>,
+    samples: usize,
 }
 
-pub(crate) fn parse_query(query: Option<&str>) -> Result<UploadQuery, AppError> {
-    serde_urlencoded::from_str(query.unwrap_or(""))
-        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()).into())
+impl IntoResponse for Answer {
+    fn into_response(self) -> Response {
+        // The same URL answers JSON or CSV by the Accept header: caches must know.
+        let vary = (header::VARY, HeaderValue::from_static("accept"));
+        match self.table {
+            None => {
+                let mut res = json_bytes(self.body);
+                res.headers_mut().insert(vary.0, vary.1);
+                res
+            }
+            Some(kind) => {
+                let file = format!("attachment; filename=\"{}.csv\"", kind.name());
+                (
+                    [
+                        (
+                            header::CONTENT_TYPE,
+                            HeaderValue::from_static("text/csv; charset=utf-8"),
+                        ),
+                        (
+                            header::CONTENT_DISPOSITION,
+                            HeaderValue::from_str(&file).expect("a table name is ASCII"),
+                        ),
+                        vary,
+                    ],
+                    self.body,
+                )
+                    .into_response()
+            }
+        }
+    }
+}
+
+/// One report, answered as `output` asks: the JSON (whole, summary or sections) or one CSV
+/// table. A table or section of a field the request did not ask for is refused before the
+/// analysis.
+fn analyse(
+    upload: Upload,
+    query: &QueryOptions,
+    output: &Output,
+    max_samples: usize,
+) -> Result<Answer, AppError> {
+    let inputs = upload.into_inputs(query, max_samples)?;
+    output.check(&inputs.options)?;
+    let report = inputs.analyze()?;
+    let internal = |e: serde_json::Error| AppError::Internal(e.to_string());
+    let (body, table) = match output {
+        Output::Json(Include::Full) => (serde_json::to_vec(&report).map_err(internal)?, None),
+        Output::Json(include) => {
+            let shaped = summary::shape(&report, include).map_err(internal)?;
+            (serde_json::to_vec(&shaped).map_err(internal)?, None)
+        }
+        Output::Table(kind) => (tables::table(*kind, &report)?.into_bytes(), Some(*kind)),
+    };
+    Ok(Answer {
+        body,
+        table,
+        samples: inputs.samples(),
+    })
+}
+
+/// The query string: the output options (`table`, `include`) with the Accept header, and the
+/// rest as an upload query (analysis settings and how to read an upload).
+pub(crate) fn parse_query(
+    query: Option<&str>,
+    headers: &HeaderMap,
+) -> Result<(Output, UploadQuery), AppError> {
+    let (output, rest) = split_query(query, &["table", "include"])?;
+    let output: OutputQuery = serde_urlencoded::from_str(&output)
+        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()))?;
+    let accept = headers
+        .get(header::ACCEPT)
+        .map(|v| v.to_str().unwrap_or("*/*"));
+    Ok((Output::resolve(&output, &Accept::parse(accept))?, rest))
 }
 
 /// The parts of a multipart upload. The profile part is read as it streams, with the read options

@@ -8,7 +8,7 @@ use super::docs::UploadProblems;
 use super::error::AppError;
 use super::AppState;
 use crate::charts::{self, ChartError, ChartKind};
-use crate::request::{AnalysisRequest, QueryOptions, UploadQuery};
+use crate::request::{split_query, AnalysisRequest, QueryOptions, UploadQuery};
 use crate::spectral::InvalidInput;
 use axum::extract::{Path, Request, State};
 use axum::http::{header, HeaderValue};
@@ -22,7 +22,10 @@ pub const MAX_NAME_CHARS: usize = 80;
 ///
 /// Takes the bodies of `/v1/analyses` (JSON, `text/csv` / `text/plain` with the options in the
 /// query string, or multipart), and `name`, the input's name for the title; an unknown chart, or
-/// one with nothing to draw, is a 422 naming `kind`.
+/// one with nothing to draw, is a 422 naming `kind`. `continuous_iri` draws the report's
+/// `iri.continuous` (asked by `iri_continuous_m`, or `iri.continuous` in JSON) with the
+/// localized-roughness threshold and areas; `speed_sweep` its `speed_sweep` (asked by a range of
+/// `speeds`): without the option, a 422 naming `kind` and the option to set.
 #[utoipa::path(
     post,
     path = "/v1/charts/{kind}",
@@ -81,7 +84,11 @@ fn draw(
     max_samples: usize,
     name: &str,
 ) -> Result<String, AppError> {
-    let report = upload.into_inputs(query, max_samples)?.analyze()?;
+    let inputs = upload.into_inputs(query, max_samples)?;
+    if let Some(needs) = kind.needs().filter(|n| !n.asked(&inputs.options)) {
+        return Err(needs.refusal("kind", kind.name()).into());
+    }
+    let report = inputs.analyze()?;
     match charts::chart(kind, &report, name) {
         Ok(r) => Ok(r.svg),
         Err(ChartError::NoData(why)) => {
@@ -95,21 +102,13 @@ fn draw(
 /// The `name` parameter (default "uploaded profile", cut to [`MAX_NAME_CHARS`]) and the rest of
 /// the query as an upload query.
 fn split_name(query: Option<&str>) -> Result<(String, UploadQuery), AppError> {
-    let bad = |e: String| InvalidInput::new("query", query.unwrap_or(""), e);
-    let pairs: Vec<(String, String)> =
-        serde_urlencoded::from_str(query.unwrap_or("")).map_err(|e| bad(e.to_string()))?;
-    let mut name = None;
-    let rest: Vec<_> = pairs
-        .into_iter()
-        .filter(|(k, v)| {
-            let is_name = k == "name";
-            if is_name {
-                name = Some(v.chars().take(MAX_NAME_CHARS).collect::<String>());
-            }
-            !is_name
-        })
-        .collect();
-    let rest = serde_urlencoded::to_string(&rest).map_err(|e| bad(e.to_string()))?;
-    let query = serde_urlencoded::from_str(&rest).map_err(|e| bad(e.to_string()))?;
-    Ok((name.unwrap_or_else(|| "uploaded profile".into()), query))
+    #[derive(serde::Deserialize)]
+    struct Name {
+        name: Option<String>,
+    }
+    let (name, rest) = split_query(query, &["name"])?;
+    let name: Name = serde_urlencoded::from_str(&name)
+        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()))?;
+    let name = name.name.map(|n| n.chars().take(MAX_NAME_CHARS).collect());
+    Ok((name.unwrap_or_else(|| "uploaded profile".into()), rest))
 }

@@ -36,7 +36,7 @@ pub use iri::{ContinuousInput, IriInput, RoughnessInput};
 pub use json::parse_json;
 pub use options::{AnalysisRequest, AnalysisSettings, FrequencyInput, SegmentInput, GIVEN_TWICE};
 pub use profile::ProfileInput;
-pub use query::{QueryOptions, UploadQuery};
+pub use query::{split_query, QueryOptions, UploadQuery};
 pub use road::{ModesRequest, ResponseInputs, ResponseRequest, RoadSpec};
 pub use sweep::{ComfortInput, SpeedRangeInput};
 pub use vehicle::{AxleParameters, VehicleParameters, VehicleSpec};

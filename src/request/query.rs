@@ -235,6 +235,29 @@ impl UploadQuery {
     }
 }
 
+/// A query string split in two: the parameters named in `keys` (re-encoded as a query string, for
+/// the caller's own struct, e.g. the output options or a chart's `name`) and the rest, read as an
+/// [`UploadQuery`] (so an unknown parameter is still refused).
+///
+/// # Errors
+/// A query that does not parse, naming `query` and the query string.
+pub fn split_query(
+    query: Option<&str>,
+    keys: &[&str],
+) -> Result<(String, UploadQuery), InvalidInput> {
+    let text = query.unwrap_or("");
+    let bad = |e: String| InvalidInput::new("query", text, e);
+    let pairs: Vec<(String, String)> =
+        serde_urlencoded::from_str(text).map_err(|e| bad(e.to_string()))?;
+    let (taken, rest): (Vec<_>, Vec<_>) = pairs
+        .into_iter()
+        .partition(|(k, _)| keys.contains(&k.as_str()));
+    let encode =
+        |p: &[(String, String)]| serde_urlencoded::to_string(p).map_err(|e| bad(e.to_string()));
+    let rest = serde_urlencoded::from_str(&encode(&rest)?).map_err(|e| bad(e.to_string()))?;
+    Ok((encode(&taken)?, rest))
+}
+
 /// A comma-separated list of numbers, each refused as `name[i]`.
 fn numbers(name: &str, list: &str) -> Result<Vec<f64>, InvalidInput> {
     list.split(',')

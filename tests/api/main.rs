@@ -4,6 +4,7 @@
 
 mod helpers;
 
+mod charts;
 mod comfort;
 mod deploy;
 mod endpoints;
@@ -16,4 +17,5 @@ mod openapi;
 mod readonly;
 mod roughness;
 mod socket;
+mod tables;
 mod uploads;

@@ -1,0 +1,468 @@
+//! `Accept: text/csv` with `table=` and `include=` on `POST /v1/analyses`: every table, read
+//! back with the `csv` crate, holds the numbers of the JSON report of the same request to the
+//! last bit; the JSON's shapes hold exactly the report's values; bad output options are 422s
+//! naming the field and the value.
+
+use crate::helpers::*;
+use axum::body::Body;
+use axum::http::{header, Request};
+use serde_json::{json, Value};
+
+const SOREL: &str = "examples/profiles/sorel_profile_1.txt";
+
+/// What a table's columns are in the JSON: the column name and its values, one per row.
+type Columns = Vec<(&'static str, Vec<Value>)>;
+
+/// A bad request: its query, Accept, and the problem's field, value and words of its detail.
+type Case<'a> = (
+    &'a str,
+    Option<&'a str>,
+    &'a str,
+    Option<&'a str>,
+    &'a [&'a str],
+);
+
+
+async fn post_with(app: &TestApp, query: &str, accept: Option<&str>, body: Vec<u8>) -> Reply {
+    let mut req =
+        Request::post(format!("/v1/analyses?{query}")).header(header::CONTENT_TYPE, "text/plain");
+    if let Some(a) = accept {
+        req = req.header(header::ACCEPT, a);
+    }
+    app.send(req.body(Body::from(body)).unwrap()).await
+}
+
+async fn csv_of(app: &TestApp, query: &str) -> Reply {
+    post_with(app, query, Some("text/csv"), read(SOREL)).await
+}
+
+/// `key` of every object of `rows`.
+fn field(rows: &Value, key: &str) -> Vec<Value> {
+    rows.as_array()
+        .unwrap_or_else(|| panic!("not an array: {rows}"))
+        .iter()
+        .map(|r| r[key].clone())
+        .collect()
+}
+
+fn array(v: &Value) -> Vec<Value> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .clone()
+}
+
+/// The JSON report's values of each column of table `name`, in the table's column order.
+fn json_columns(name: &str, report: &Value) -> Columns {
+    let iri = &report["iri"];
+    match name {
+        "psd" => vec![
+            (
+                "spatial_frequency_cpm",
+                array(&report["psd"]["spatial_frequency_cpm"]),
+            ),
+            ("gd_m3", array(&report["psd"]["gd_m3"])),
+        ],
+        "bands" => ["center_cpm", "lower_cpm", "upper_cpm", "gd_m3", "bins"]
+            .map(|k| (k, field(&report["psd"]["bands"], k)))
+            .to_vec(),
+        "iri_segments" => ["start_m", "end_m", "m_per_km", "in_per_mi"]
+            .map(|k| (k, field(&iri["segments"], k)))
+            .to_vec(),
+        "continuous_iri" => ["station_m", "m_per_km", "in_per_mi"]
+            .map(|k| (k, array(&iri["continuous"][k])))
+            .to_vec(),
+        "localized_roughness" => [
+            "start_m",
+            "end_m",
+            "length_m",
+            "max_m_per_km",
+            "max_in_per_mi",
+        ]
+        .map(|k| (k, field(&iri["localized_roughness"]["areas"], k)))
+        .to_vec(),
+        "responses" => {
+            let speeds = array(&report["responses"]);
+            let flat = |f: &dyn Fn(&Value) -> Vec<Value>| speeds.iter().flat_map(f).collect();
+            vec![
+                (
+                    "speed_kmh",
+                    flat(&|s| vec![s["speed_kmh"].clone(); array(&s["frequency_hz"]).len()]),
+                ),
+                ("frequency_hz", flat(&|s| array(&s["frequency_hz"]))),
+                (
+                    "vertical_inertance_magnitude_m_s2_per_m",
+                    flat(&|s| array(&s["vertical_inertance"]["magnitude"])),
+                ),
+                (
+                    "vertical_inertance_phase_deg",
+                    flat(&|s| array(&s["vertical_inertance"]["phase_deg"])),
+                ),
+                (
+                    "pitch_inertance_magnitude_rad_s2_per_m",
+                    flat(&|s| array(&s["pitch_inertance"]["magnitude"])),
+                ),
+                (
+                    "pitch_inertance_phase_deg",
+                    flat(&|s| array(&s["pitch_inertance"]["phase_deg"])),
+                ),
+                (
+                    "road_input_psd_m2_hz",
+                    flat(&|s| array(&s["road_input_psd_m2_hz"])),
+                ),
+                (
+                    "vertical_acceleration_psd_m2_s4_hz",
+                    flat(&|s| array(&s["vertical_acceleration_psd"])),
+                ),
+                (
+                    "pitch_acceleration_psd_rad2_s4_hz",
+                    flat(&|s| array(&s["pitch_acceleration_psd"])),
+                ),
+            ]
+        }
+        "speed_sweep" => [
+            "speed_kmh",
+            "vertical_acceleration_rms_m_s2",
+            "pitch_acceleration_rms_rad_s2",
+            "weighted_vertical_rms_m_s2",
+            "vibration_total_value_m_s2",
+            "dlc_front",
+            "dlc_rear",
+            "contact_loss_probability_front",
+            "contact_loss_probability_rear",
+        ]
+        .map(|k| (k, field(&report["speed_sweep"], k)))
+        .to_vec(),
+        other => panic!("no table {other}"),
+    }
+}
+
+/// A column name carries its unit, or is a count or a ratio.
+fn has_unit(column: &str) -> bool {
+    const UNITS: [&str; 14] = [
+        "_m",
+        "_cpm",
+        "_m3",
+        "m_per_km",
+        "in_per_mi",
+        "_hz",
+        "_kmh",
+        "_deg",
+        "_m_s2",
+        "_rad_s2",
+        "_per_m",
+        "_m2_hz",
+        "_s4_hz",
+        "_n",
+    ];
+    const NO_UNIT: [&str; 5] = [
+        "bins",
+        "dlc_front",
+        "dlc_rear",
+        "contact_loss_probability_front",
+        "contact_loss_probability_rear",
+    ];
+    UNITS.iter().any(|u| column.ends_with(u)) || NO_UNIT.contains(&column)
+}
+
+/// The CSV's header is exactly the columns, each with its unit, and every cell is the JSON's
+/// number to the last bit (parsed as f64 both), or empty where the JSON has `null`.
+fn assert_table_equals_json(name: &str, csv_text: &str, report: &Value) -> usize {
+    let want = json_columns(name, report);
+    let mut reader = csv::Reader::from_reader(csv_text.as_bytes());
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(
+        header,
+        want.iter().map(|(c, _)| *c).collect::<Vec<_>>(),
+        "{name}: header"
+    );
+    for h in &header {
+        assert!(has_unit(h), "{name}: column {h} has no unit in its name");
+    }
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    for (c, (column, values)) in want.iter().enumerate() {
+        assert_eq!(rows.len(), values.len(), "{name}.{column}: rows");
+        for (i, (row, v)) in rows.iter().zip(values).enumerate() {
+            let cell = &row[c];
+            match v.as_f64() {
+                Some(v) => assert_eq!(
+                    cell.parse::<f64>()
+                        .unwrap_or_else(|e| panic!("{name}.{column}[{i}] {cell:?}: {e}"))
+                        .to_bits(),
+                    v.to_bits(),
+                    "{name}.{column}[{i}]: {cell} against {v}"
+                ),
+                None => {
+                    assert!(v.is_null(), "{name}.{column}[{i}]: {v}");
+                    assert_eq!(cell, "", "{name}.{column}[{i}]: null is an empty cell");
+                }
+            }
+        }
+    }
+    rows.len()
+}
+
+#[tokio::test]
+async fn every_table_equals_the_json_report_of_the_same_request_to_the_last_bit() {
+    let app = spawn_app();
+    // Listed speeds (for `responses`), and a sweep (for `speed_sweep`; a range replaces the
+    // list): each with the continuous IRI and in/mi, so every optional column is there. 5 km/h
+    // is below the profile's covered band: the sweep's first row is null.
+    let listed = "iri_continuous_m=1&iri_units=in_per_mi&roughness_threshold_m_per_km=3";
+    let sweep = "speeds=5:120:5&iri_continuous_m=2&iri_units=in_per_mi&frequency_min_hz=3";
+    for (options, tables) in [
+        (
+            listed,
+            &[
+                "psd",
+                "bands",
+                "iri_segments",
+                "continuous_iri",
+                "localized_roughness",
+                "responses",
+            ][..],
+        ),
+        (sweep, &["speed_sweep", "continuous_iri"][..]),
+    ] {
+        let report = post_with(&app, options, None, read(SOREL)).await;
+        assert_eq!(report.status, 200);
+        let report = report.json();
+        for name in tables {
+            let r = csv_of(&app, &format!("{options}&table={name}")).await;
+            assert_eq!(
+                r.status,
+                200,
+                "{name}: {}",
+                String::from_utf8_lossy(&r.body)
+            );
+            assert_eq!(r.content_type(), "text/csv; charset=utf-8");
+            assert_eq!(
+                r.headers[header::CONTENT_DISPOSITION],
+                format!("attachment; filename=\"{name}.csv\"")
+            );
+            assert_eq!(r.headers[header::VARY], "accept");
+            let text = std::str::from_utf8(&r.body).unwrap();
+            let rows = assert_table_equals_json(name, text, &report);
+            assert!(rows > 0, "{name} is empty");
+        }
+    }
+    // The sweep's first speed has no figures: empty cells, as the JSON's nulls.
+    let r = csv_of(&app, &format!("{sweep}&table=speed_sweep")).await;
+    let text = String::from_utf8(r.body.to_vec()).unwrap();
+    assert!(text.lines().nth(1).unwrap().starts_with("5.0,,"), "{text}");
+}
+
+#[tokio::test]
+async fn a_table_without_accept_or_with_any_is_csv_and_json_bodies_take_the_output_options_too() {
+    let app = spawn_app();
+    for accept in [
+        None,
+        Some("*/*"),
+        Some("text/*"),
+        Some("text/csv;q=0.5, */*;q=0.1"),
+    ] {
+        let r = post_with(&app, "table=bands", accept, read(SOREL)).await;
+        assert_eq!(r.status, 200, "{accept:?}");
+        assert!(r.content_type().starts_with("text/csv"), "{accept:?}");
+    }
+    // A JSON body reads `table` and `include` from its query string too.
+    let profile: Vec<f64> = class_c(4000);
+    let body =
+        json!({"profile": {"elevations": profile, "spacing_m": 0.1}, "iri": {"continuous": {}}});
+    let send = |query: &str, accept: &str| {
+        app.send(
+            Request::post(format!("/v1/analyses?{query}"))
+                .header(header::CONTENT_TYPE, "application/json")
+                .header(header::ACCEPT, accept)
+                .body(Body::from(serde_json::to_vec(&body).unwrap()))
+                .unwrap(),
+        )
+    };
+    let full = send("", "application/json").await;
+    assert_eq!(full.status, 200);
+    let full = full.json();
+    let r = send("table=continuous_iri", "text/csv").await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let text = std::str::from_utf8(&r.body).unwrap();
+    assert!(text.starts_with("station_m,m_per_km\n"), "{}", &text[..40]);
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let cells: Vec<f64> = reader
+        .records()
+        .map(|r| r.unwrap()[1].parse().unwrap())
+        .collect();
+    let want: Vec<f64> = array(&full["iri"]["continuous"]["m_per_km"])
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(
+        cells.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        want.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
+    let r = send("include=iri,modes", "application/json").await;
+    assert_eq!(r.status, 200);
+    let v = r.json();
+    assert_eq!(v.as_object().unwrap().len(), 2);
+    assert_eq!(v["iri"], full["iri"]);
+    assert_eq!(v["modes"], full["modes"]);
+
+    // Multipart: output options in the query, the analysis options in the `options` part.
+    let (ct, body) = multipart(&[
+        ("profile", Some("sorel.txt"), &read(SOREL)),
+        ("options", None, br#"{"speeds_kmh": [80]}"#),
+    ]);
+    let r = app
+        .send(
+            Request::post("/v1/analyses?table=responses")
+                .header(header::CONTENT_TYPE, ct)
+                .header(header::ACCEPT, "text/csv")
+                .body(Body::from(body))
+                .unwrap(),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let text = std::str::from_utf8(&r.body).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        1 + 400,
+        "one row per grid frequency at one speed"
+    );
+}
+
+#[tokio::test]
+async fn include_gives_exactly_the_sections_asked_for() {
+    let app = spawn_app();
+    let full = post_with(&app, "", None, read(SOREL)).await.json();
+    for (include, keys) in [
+        ("psd,iri", &["psd", "iri"][..]),
+        ("iri,psd,iri", &["psd", "iri"][..]),
+        ("warnings,profile", &["profile", "warnings"][..]),
+        (
+            "vehicle,modes,responses,iso8608",
+            &["iso8608", "vehicle", "modes", "responses"][..],
+        ),
+    ] {
+        let r = post_with(&app, &format!("include={include}"), None, read(SOREL)).await;
+        assert_eq!(r.status, 200, "{include}");
+        assert_eq!(r.content_type(), "application/json");
+        let v = r.json();
+        let got: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+        let mut want = keys.to_vec();
+        want.sort_unstable();
+        let mut sorted = got.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, want, "{include}");
+        for k in keys {
+            assert_eq!(v[k], full[k], "{include}: {k}");
+        }
+    }
+    let r = post_with(
+        &app,
+        "include=speed_sweep&speeds=20:40:10",
+        None,
+        read(SOREL),
+    )
+    .await;
+    assert_eq!(r.status, 200);
+    assert_eq!(r.json()["speed_sweep"].as_array().unwrap().len(), 3);
+    // Empty is the full report.
+    let r = post_with(&app, "include=", None, read(SOREL)).await;
+    assert_eq!(r.json(), full);
+}
+
+#[tokio::test]
+async fn bad_output_options_are_422s_naming_the_field_and_value() {
+    let app = spawn_app();
+    let cases: &[Case] = &[
+        // (query, accept, field, value, words of the detail)
+        (
+            "",
+            Some("text/csv"),
+            "table",
+            None,
+            &["psd", "speed_sweep", "table="],
+        ),
+        (
+            "table=nope",
+            Some("text/csv"),
+            "table",
+            Some("nope"),
+            &["iri_segments"],
+        ),
+        (
+            "table=psd",
+            Some("application/json"),
+            "table",
+            Some("psd"),
+            &["Accept: text/csv"],
+        ),
+        (
+            "table=psd&include=summary",
+            Some("text/csv"),
+            "include",
+            Some("summary"),
+            &["table="],
+        ),
+        (
+            "table=continuous_iri",
+            Some("text/csv"),
+            "table",
+            Some("continuous_iri"),
+            &["iri_continuous_m"],
+        ),
+        (
+            "table=speed_sweep",
+            Some("text/csv"),
+            "table",
+            Some("speed_sweep"),
+            &["speeds=20:120:5"],
+        ),
+        (
+            "include=psd,nope",
+            None,
+            "include",
+            Some("nope"),
+            &["summary", "responses"],
+        ),
+        (
+            "include=speed_sweep",
+            None,
+            "include",
+            Some("speed_sweep"),
+            &["speeds="],
+        ),
+        (
+            "table=psd&table=bands",
+            Some("text/csv"),
+            "query",
+            None,
+            &["table"],
+        ),
+    ];
+    for (query, accept, field, value, words) in cases {
+        let p = post_with(&app, query, *accept, read(SOREL))
+            .await
+            .problem(422);
+        assert_eq!(p["field"], *field, "{query}: {p}");
+        if let Some(v) = value {
+            assert_eq!(p["value"], *v, "{query}: {p}");
+        }
+        let detail = p["detail"].as_str().unwrap();
+        for w in *words {
+            assert!(detail.contains(w), "{query}: {detail:?} lacks {w:?}");
+        }
+    }
+    // They are output options, not analysis settings: not in a JSON body or an options part.
+    let p = app
+        .post_json(
+            "/v1/analyses",
+            &json!({"profile": {"elevations": class_c(4000), "spacing_m": 0.1}, "include": "summary"}),
+        )
+        .await
+        .problem(422);
+    assert_eq!(p["field"], "include", "{p}");
+    let (ct, body) = multipart(&[
+        ("profile", Some("sorel.txt"), &read(SOREL)),
+        ("options", None, br#"{"table": "psd"}"#),
+    ]);
+    let p = app.post("/v1/analyses", &ct, body).await.problem(422);
+    assert_eq!(p["field"], "table", "{p}");
+}
