@@ -1,9 +1,11 @@
 //! Shapes of the report for `include=`: the compact summary a dashboard tile shows, or a chosen
 //! list of its sections. Both are views of the one report, never a second computation.
 
+use crate::spectral::comfort::{ComfortFigures, ComfortReaction};
 use crate::spectral::halfcar::Mode;
 use crate::spectral::iso8608::{FreeFit, Iso8608, RoughnessClass};
 use crate::spectral::report::{ProfileSummary, Report};
+use crate::spectral::response::SpeedResponse;
 use crate::spectral::InvalidInput;
 use serde::Serialize;
 
@@ -43,13 +45,64 @@ pub struct ModeSummary {
     pub damping_ratio: f64,
 }
 
-/// A speed's RMS figures without its spectra.
+/// The per-speed figures of the listed speeds, as columns: one value per speed in each, in the
+/// order of `speed_kmh` (columns, as rows would repeat each name per speed and 16 speeds would
+/// not fit in [`SUMMARY_MAX_BYTES`]). A figure is `null` where the report's is (no road
+/// input at that speed).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SpeedSummary {
-    pub speed_kmh: f64,
-    pub vertical_acceleration_rms_m_s2: Option<f64>,
-    pub pitch_acceleration_rms_rad_s2: Option<f64>,
-    pub covered_band_hz: Option<[f64; 2]>,
+pub struct SpeedColumns {
+    pub speed_kmh: Vec<f64>,
+    pub vertical_acceleration_rms_m_s2: Vec<Option<f64>>,
+    pub pitch_acceleration_rms_rad_s2: Vec<Option<f64>>,
+    /// a_wz, ISO 2631-1 (`comfort.weighted_vertical_rms_m_s2`).
+    pub weighted_vertical_rms_m_s2: Vec<Option<f64>>,
+    /// a_v, ISO 2631-1 (`comfort.vibration_total_value_m_s2`).
+    pub vibration_total_value_m_s2: Vec<Option<f64>>,
+    /// The Annex C reactions to a_v (`comfort.reactions`).
+    pub reactions: Vec<Option<Vec<ComfortReaction>>>,
+    /// `tyre_load.front.dlc`.
+    pub dlc_front: Vec<Option<f64>>,
+    /// `tyre_load.rear.dlc`.
+    pub dlc_rear: Vec<Option<f64>>,
+}
+
+impl SpeedColumns {
+    fn of(responses: &[SpeedResponse]) -> Self {
+        let comfort = |f: fn(&ComfortFigures) -> f64| {
+            responses
+                .iter()
+                .map(|r| r.comfort.as_ref().map(f))
+                .collect()
+        };
+        let dlc = |front: bool| {
+            responses
+                .iter()
+                .map(|r| {
+                    r.tyre_load
+                        .map(|l| if front { l.front.dlc } else { l.rear.dlc })
+                })
+                .collect()
+        };
+        Self {
+            speed_kmh: responses.iter().map(|r| r.speed_kmh).collect(),
+            vertical_acceleration_rms_m_s2: responses
+                .iter()
+                .map(|r| r.vertical_acceleration_rms_m_s2)
+                .collect(),
+            pitch_acceleration_rms_rad_s2: responses
+                .iter()
+                .map(|r| r.pitch_acceleration_rms_rad_s2)
+                .collect(),
+            weighted_vertical_rms_m_s2: comfort(|c| c.weighted_vertical_rms_m_s2),
+            vibration_total_value_m_s2: comfort(|c| c.vibration_total_value_m_s2),
+            reactions: responses
+                .iter()
+                .map(|r| r.comfort.as_ref().map(|c| c.reactions.clone()))
+                .collect(),
+            dlc_front: dlc(true),
+            dlc_rear: dlc(false),
+        }
+    }
 }
 
 /// The summary of a report (`include=summary`).
@@ -59,11 +112,17 @@ pub struct Summary<'a> {
     pub iso8608: Option<IsoSummary<'a>>,
     pub iri: IriSummary,
     pub modes: Vec<ModeSummary>,
-    pub responses: Vec<SpeedSummary>,
+    /// The listed speeds' figures, as columns.
+    pub responses: SpeedColumns,
+    /// How many warnings the report has.
+    pub warning_count: usize,
+    /// The report's first warnings, as many as keep the summary under [`SUMMARY_MAX_BYTES`]
+    /// (all of them, unless `warning_count` says more).
     pub warnings: &'a [String],
 }
 
-/// The summary of `report`: borrowed from it, nothing recomputed.
+/// The summary of `report`: borrowed from it, nothing recomputed; the warnings cut to the
+/// first that fit in [`SUMMARY_MAX_BYTES`].
 pub fn summary(report: &Report) -> Summary<'_> {
     let iso = report.iso8608.as_ref().map(|i: &Iso8608| IsoSummary {
         class: i.class,
@@ -75,7 +134,7 @@ pub fn summary(report: &Report) -> Summary<'_> {
         free_fit: i.free_fit.as_ref(),
     });
     let iri = &report.iri;
-    Summary {
+    let mut s = Summary {
         profile: &report.profile,
         iso8608: iso,
         iri: IriSummary {
@@ -86,18 +145,23 @@ pub fn summary(report: &Report) -> Summary<'_> {
             hri_m_per_km: iri.hri.as_ref().map(|h| h.m_per_km),
         },
         modes: report.modes.iter().map(mode).collect(),
-        responses: report
-            .responses
-            .iter()
-            .map(|r| SpeedSummary {
-                speed_kmh: r.speed_kmh,
-                vertical_acceleration_rms_m_s2: r.vertical_acceleration_rms_m_s2,
-                pitch_acceleration_rms_rad_s2: r.pitch_acceleration_rms_rad_s2,
-                covered_band_hz: r.covered_band_hz,
-            })
-            .collect(),
-        warnings: &report.warnings,
+        responses: SpeedColumns::of(&report.responses),
+        warning_count: report.warnings.len(),
+        warnings: &[],
+    };
+    // Each warning adds its JSON string and a comma to the summary without any.
+    let mut size = serde_json::to_vec(&s).map_or(usize::MAX, |v| v.len());
+    let mut fit = 0;
+    for (i, w) in report.warnings.iter().enumerate() {
+        let grows = serde_json::to_vec(w).map_or(usize::MAX, |v| v.len()) + usize::from(i > 0);
+        if size.saturating_add(grows) >= SUMMARY_MAX_BYTES {
+            break;
+        }
+        size += grows;
+        fit += 1;
     }
+    s.warnings = &report.warnings[..fit];
+    s
 }
 
 fn mode(m: &Mode) -> ModeSummary {

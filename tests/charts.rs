@@ -592,7 +592,7 @@ fn summary_is_small_and_carries_the_reports_figures() {
         full["modes"][0]["natural_frequency_hz"]
     );
     assert_eq!(
-        s["responses"][2]["vertical_acceleration_rms_m_s2"],
+        s["responses"]["vertical_acceleration_rms_m_s2"][2],
         full["responses"][2]["vertical_acceleration_rms_m_s2"]
     );
     let parts = summary::Include::parse("iri, profile,iri").unwrap();

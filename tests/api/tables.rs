@@ -22,6 +22,8 @@ type Case<'a> = (
     &'a [&'a str],
 );
 
+/// A summary column's name and where each of its values is in a `responses[]` entry.
+type Column<'a> = (&'a str, &'a dyn Fn(&Value) -> Value);
 
 async fn post_with(app: &TestApp, query: &str, accept: Option<&str>, body: Vec<u8>) -> Reply {
     let mut req =
@@ -465,4 +467,91 @@ async fn bad_output_options_are_422s_naming_the_field_and_value() {
     ]);
     let p = app.post("/v1/analyses", &ct, body).await.problem(422);
     assert_eq!(p["field"], "table", "{p}");
+}
+
+/// Every figure of the summary is the full report's, bit for bit (both read with serde_json's
+/// exact float parser, so `==` on the values compares the doubles).
+fn assert_summary_is_of(s: &Value, full: &Value) {
+    assert_eq!(s["profile"], full["profile"]);
+    let iso = s["iso8608"].as_object().unwrap();
+    assert!(!iso.contains_key("bands_used"));
+    for (k, v) in iso {
+        assert_eq!(*v, full["iso8608"][k], "iso8608.{k}");
+    }
+    let iri = &s["iri"];
+    for k in ["m_per_km", "segment_length_m", "mri_m_per_km"] {
+        assert_eq!(iri[k], full["iri"][k], "iri.{k}");
+    }
+    assert_eq!(iri["hri_m_per_km"], full["iri"]["hri"]["m_per_km"]);
+    assert_eq!(
+        iri["tracks_m_per_km"],
+        Value::from(field(&full["iri"]["tracks"], "m_per_km"))
+    );
+    let modes = array(&s["modes"]);
+    assert_eq!(modes.len(), 4);
+    for (m, f) in modes.iter().zip(array(&full["modes"])) {
+        for (k, v) in m.as_object().unwrap() {
+            assert_eq!(*v, f[k], "modes.{k}");
+        }
+    }
+    let r = &s["responses"];
+    let speeds = array(&full["responses"]);
+    let columns: [Column; 8] = [
+        ("speed_kmh", &|f| f["speed_kmh"].clone()),
+        ("vertical_acceleration_rms_m_s2", &|f| {
+            f["vertical_acceleration_rms_m_s2"].clone()
+        }),
+        ("pitch_acceleration_rms_rad_s2", &|f| {
+            f["pitch_acceleration_rms_rad_s2"].clone()
+        }),
+        ("weighted_vertical_rms_m_s2", &|f| {
+            f["comfort"]["weighted_vertical_rms_m_s2"].clone()
+        }),
+        ("vibration_total_value_m_s2", &|f| {
+            f["comfort"]["vibration_total_value_m_s2"].clone()
+        }),
+        ("reactions", &|f| f["comfort"]["reactions"].clone()),
+        ("dlc_front", &|f| f["tyre_load"]["front"]["dlc"].clone()),
+        ("dlc_rear", &|f| f["tyre_load"]["rear"]["dlc"].clone()),
+    ];
+    assert_eq!(r.as_object().unwrap().len(), columns.len());
+    for (k, of) in columns {
+        let got = array(&r[k]);
+        assert_eq!(got.len(), speeds.len(), "responses.{k}");
+        for (i, (g, f)) in got.iter().zip(&speeds).enumerate() {
+            assert_eq!(*g, of(f), "responses.{k}[{i}]");
+            assert!(!g.is_null(), "responses.{k}[{i}] is null");
+        }
+    }
+    let warnings = array(&full["warnings"]);
+    assert_eq!(s["warning_count"], warnings.len());
+    let shown = array(&s["warnings"]);
+    assert_eq!(shown[..], warnings[..shown.len()]);
+}
+
+#[tokio::test]
+async fn the_summary_is_under_4_kb_with_16_speeds_and_holds_the_reports_figures() {
+    let app = spawn_app();
+    let sixteen = "speeds_kmh=10,20,30,40,50,60,70,80,90,100,110,120,130,140,150,160";
+    let odd = "speeds_kmh=25.6,33.3,41.1,57.9,66.6,77.7,88.8,99.9,111.1,122.2,133.3,144.4,155.5,166.6,177.7,188.8&seat_x_m=0.6";
+    for (options, speeds) in [("", 3), (sixteen, 16), (odd, 16)] {
+        let full = post_with(&app, options, None, read(SOREL)).await.json();
+        let sep = if options.is_empty() { "" } else { "&" };
+        let r = post_with(
+            &app,
+            &format!("{options}{sep}include=summary"),
+            None,
+            read(SOREL),
+        )
+        .await;
+        assert_eq!(r.status, 200);
+        assert!(
+            r.body.len() < ridespec::summary::SUMMARY_MAX_BYTES,
+            "{options}: the summary is {} bytes",
+            r.body.len()
+        );
+        let s = r.json();
+        assert_eq!(array(&s["responses"]["speed_kmh"]).len(), speeds);
+        assert_summary_is_of(&s, &full);
+    }
 }
