@@ -29,8 +29,11 @@ pub const PALETTE: [RGBColor; 6] = [
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
 ];
-/// Reference lines (ISO 8608 class bounds) and their letters.
+/// Reference lines (ISO 8608 class bounds).
 pub const REFERENCE: RGBColor = RGBColor(150, 150, 150);
+/// The reference lines' labels (the class letters): darker than the lines, for a text contrast
+/// of about 7:1 on white (the lines' grey gives text under 3:1).
+pub const REFERENCE_TEXT: RGBColor = RGBColor(85, 85, 85);
 /// Fitted and overall lines.
 pub const EMPHASIS: RGBColor = RGBColor(0, 0, 0);
 

@@ -436,11 +436,12 @@ fn coord_range(panel: &Panel, along_x: bool) -> Result<([f64; 2], Vec<f64>), Cha
     Ok(([lo, hi], ticks))
 }
 
-/// A 1, 2 or 5 times a power of ten step giving at most [`MAX_LINEAR_TICKS`] ticks over `span`.
+/// A 1, 2, 2.5 or 5 times a power of ten step giving at most [`MAX_LINEAR_TICKS`] ticks over
+/// `span` (2.5: a speed axis of 15 to 150 km/h gets ticks every 25 km/h, not three at 50).
 pub fn nice_step(span: f64) -> f64 {
     let raw = span / (MAX_LINEAR_TICKS - 1) as f64;
     let p = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
+    [1.0, 2.0, 2.5, 5.0, 10.0]
         .into_iter()
         .map(|m| m * p)
         .find(|s| *s >= raw)
@@ -511,6 +512,10 @@ mod tests {
     #[test]
     fn ticks_are_few_and_round() {
         assert_eq!(linear_ticks(0.0, 10.0), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        assert_eq!(
+            linear_ticks(15.0, 150.0),
+            vec![25.0, 50.0, 75.0, 100.0, 125.0, 150.0]
+        );
         assert_eq!(decade_ticks(-9.0, 0.0).len(), 5);
         assert_eq!(tick_label(-3.0, Scale::Log), "10⁻³");
         assert_eq!(tick_label(2.5, Scale::Linear), "2.5");

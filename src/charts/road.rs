@@ -1,7 +1,7 @@
 //! Charts of the road: its PSD against the ISO 8608 classes, segment IRI, continuous IRI.
 
 use super::plot::{render, Axes, Axis, LegendAt, Mark, Panel, Rendered, Scale, Series};
-use super::{colour, ChartError, EMPHASIS, REFERENCE};
+use super::{colour, ChartError, EMPHASIS, REFERENCE, REFERENCE_TEXT};
 use crate::spectral::iso8608;
 use crate::spectral::psd::N0_CPM;
 use crate::spectral::{InvalidInput, Report};
@@ -63,7 +63,7 @@ pub fn psd_chart(report: &Report, source: &str) -> Result<Rendered, ChartError> 
         if let Some(at) = frame.letter_at(class.geometric_mean_m3) {
             series.push(Series {
                 name: None,
-                colour: REFERENCE,
+                colour: REFERENCE_TEXT,
                 mark: Mark::Text {
                     at,
                     text: class.class.to_string(),
@@ -139,14 +139,16 @@ impl LogBox {
         })
     }
 
-    /// Where a class letter goes: on its geometric-mean line near the right edge, or near the
-    /// bottom edge when that is below the box; `None` when the line misses the box.
+    /// Where a class letter goes: just right of the plotting area, level with its geometric-mean
+    /// line where that leaves the box (so no letter sits on the data or on the fitted line), or
+    /// near the bottom edge when the line leaves the box through it; `None` when the line
+    /// misses the box. (Text is drawn with its top-left corner at the point: the letter is
+    /// raised by about half its height.)
     fn letter_at(&self, g_m: f64) -> Option<(f64, f64)> {
         let (dx, dy) = (self.x1 - self.x0, self.y1 - self.y0);
-        let x = self.x1 - 0.06 * dx;
-        let y = Self::at(g_m, x);
-        if y > self.y0 + 0.05 * dy && y < self.y1 - 0.03 * dy {
-            return Some((10f64.powf(x), 10f64.powf(y)));
+        let y = Self::at(g_m, self.x1);
+        if y > self.y0 + 0.02 * dy && y < self.y1 - 0.02 * dy {
+            return Some((10f64.powf(self.x1 + 0.008 * dx), 10f64.powf(y + 0.022 * dy)));
         }
         let y = self.y0 + 0.05 * dy;
         let x = N0_CPM.log10() + (g_m.log10() - y) / 2.0;
