@@ -3,6 +3,7 @@
 // Run by .ci/browser.sh with RIDESPEC_BASE (the server) and RIDESPEC_ROOT (the repository).
 import { test } from "node:test";
 import assert from "node:assert/strict";
+import { readFile } from "node:fs/promises";
 import { chromium } from "playwright-core";
 
 const base = process.env.RIDESPEC_BASE;
@@ -29,9 +30,32 @@ test("the page analyses the Sorel profile and shows its IRI, class and charts", 
       assert.equal(await page.textContent("#iri td"), "3.34");
       assert.equal(await page.textContent("#class td"), "B");
       const charts = await page.$$eval("img.chart", (imgs) => imgs.filter((i) => i.complete && i.naturalWidth > 0).length);
-      assert.ok(charts >= 3, `${charts} charts shown`);
+      assert.equal(charts, 6, `${charts} charts shown`);
       assert.equal(await page.isHidden("#problem"), true);
+      // Per speed: the RMS, a_wz, a_v, the comfort reaction and both DLCs.
+      const speeds = await page.$$eval("#speeds-table tbody tr", (rows) => rows.map((r) => [...r.cells].map((c) => c.textContent)));
+      assert.equal(speeds.length, 3);
+      assert.equal(speeds[2][0], "120");
+      assert.equal(speeds[2].length, 8);
+      for (const i of [1, 2, 3, 4, 6, 7]) assert.match(speeds[2][i], /^[0-9.e-]+$/, `column ${i}: ${speeds[2][i]}`);
+      assert.match(speeds[2][5], /uncomfortable/);
       await page.screenshot({ path: `${out}/page-${name}.png`, fullPage: true });
+
+      // Every CSV link downloads its table: a header row with units, then rows of numbers.
+      const tables = await page.$$eval("#downloads a[data-table]", (as) => as.map((a) => a.dataset.table));
+      assert.equal(tables.length, 7);
+      for (const table of tables) {
+        const [download] = await Promise.all([
+          page.waitForEvent("download"),
+          page.click(`#downloads a[data-table="${table}"]`),
+        ]);
+        assert.equal(download.suggestedFilename(), `sorel_profile_1-${table}.csv`);
+        const lines = (await readFile(await download.path(), "utf8")).trim().split("\n");
+        assert.ok(lines.length > 1, `${table}: ${lines.length} lines`);
+        assert.match(lines[0], /^[a-z0-9_,]+$/, `${table} header: ${lines[0]}`);
+        assert.match(lines[1], /^[-0-9.e,]+$/, `${table} first row: ${lines[1]}`);
+      }
+      assert.equal(await page.isHidden("#problem"), true);
       assert.deepEqual(errors, []);
 
       // A bad option is shown as the problem detail, naming the field.

@@ -3,12 +3,18 @@
 "use strict";
 
 const $ = (id) => document.getElementById(id);
-const TABLES = ["psd", "bands", "iri_segments", "responses"];
+// The continuous IRI is computed only when asked (every CONTINUOUS_STEP_M metres), the speed
+// sweep only for a range of speeds (the "Speed sweep" field, which replaces the listed speeds in
+// the requests that draw or tabulate it): what each table and chart adds to the form's query.
+const CONTINUOUS_STEP_M = "1";
+const TABLES = ["psd", "bands", "iri_segments", "continuous_iri", "localized_roughness", "responses", "speed_sweep"];
 const CHARTS = [
   ["psd", "Road PSD and ISO 8608 classes"],
   ["iri", "Segment IRI"],
+  ["continuous_iri", "Continuous IRI and localized roughness"],
   ["inertance", "Inertance per speed"],
   ["acceleration", "Acceleration PSD per speed"],
+  ["speed_sweep", "Comfort and DLC against speed"],
 ];
 let file = null;
 const urls = [];
@@ -46,6 +52,7 @@ async function problemOf(res) {
   }
 }
 
+// The form's options as a query; `extra` adds or, with null, removes parameters.
 function query(extra) {
   const q = new URLSearchParams();
   for (const id of ["spacing", "units", "speeds", "vehicle", "segment", "threshold"]) {
@@ -53,8 +60,21 @@ function query(extra) {
     const v = el.value.trim();
     if (v !== "") q.set(el.name, v);
   }
-  for (const [k, v] of Object.entries(extra || {})) q.set(k, v);
+  for (const [k, v] of Object.entries(extra || {})) {
+    if (v === null) q.delete(k);
+    else q.set(k, v);
+  }
   return q.toString();
+}
+
+// What a table or chart of `name` adds to the query; null when the form does not allow it.
+function needs(name) {
+  if (name === "continuous_iri") return { iri_continuous_m: CONTINUOUS_STEP_M };
+  if (name === "speed_sweep") {
+    const range = $("sweep").value.trim();
+    return range === "" ? null : { speeds: range, speeds_kmh: null };
+  }
+  return {};
 }
 
 function post(path, extra, accept) {
@@ -114,7 +134,12 @@ function summary(report) {
   const speeds = $("speeds-table").tBodies[0];
   speeds.replaceChildren();
   for (const r of report.responses) {
-    row(speeds, [String(r.speed_kmh), fmt(r.vertical_acceleration_rms_m_s2), fmt(r.pitch_acceleration_rms_rad_s2)]);
+    const c = r.comfort || {};
+    const load = r.tyre_load || { front: {}, rear: {} };
+    const reaction = (c.reactions || []).map((x) => x.replace(/_/g, " ")).join(" / ") || "–";
+    row(speeds, [String(r.speed_kmh), fmt(r.vertical_acceleration_rms_m_s2), fmt(r.pitch_acceleration_rms_rad_s2),
+      fmt(c.weighted_vertical_rms_m_s2), fmt(c.vibration_total_value_m_s2), reaction,
+      fmt(load.front.dlc), fmt(load.rear.dlc)]).cells[5].className = "";
   }
   $("warnings").textContent = report.warnings.length ? "Warnings: " + report.warnings.join("; ") : "";
 }
@@ -133,18 +158,30 @@ function downloads(jsonText, base) {
     const a = document.createElement("a");
     a.href = "#";
     a.textContent = t + ".csv";
+    a.dataset.table = t;
+    const extra = needs(t);
+    if (extra === null) {
+      a.className = "off";
+      a.title = "Give a speed sweep (from:to:step) above for this table";
+      a.addEventListener("click", (ev) => ev.preventDefault());
+      box.appendChild(a);
+      continue;
+    }
     a.addEventListener("click", async (ev) => {
       ev.preventDefault();
-      const res = await post("/v1/analyses", { table: t }, "text/csv");
-      const type = res.headers.get("content-type") || "";
-      if (!res.ok) return showProblem(await problemOf(res));
-      if (!type.startsWith("text/csv")) {
-        return showProblem({ title: "CSV tables unavailable", detail: "This server answered " + type + " rather than text/csv." });
+      $("problem").hidden = true;
+      try {
+        const res = await post("/v1/analyses", { ...extra, table: t }, "text/csv");
+        if (!res.ok) return showProblem(await problemOf(res));
+        const link = document.createElement("a");
+        const url = URL.createObjectURL(await res.blob());
+        urls.push(url);
+        link.href = url;
+        link.download = base + "-" + t + ".csv";
+        link.click();
+      } catch (e) {
+        showProblem({ title: "Download failed", detail: String(e) });
       }
-      const link = document.createElement("a");
-      link.href = URL.createObjectURL(await res.blob());
-      link.download = base + "-" + t + ".csv";
-      link.click();
     });
     box.appendChild(a);
   }
@@ -159,7 +196,12 @@ async function charts(base) {
     cap.textContent = caption;
     fig.appendChild(cap);
     box.appendChild(fig);
-    const res = await post("/v1/charts/" + kind, { name: base });
+    const extra = needs(kind);
+    if (extra === null) {
+      cap.textContent = caption + ": give a speed sweep (from:to:step) above to draw it.";
+      return;
+    }
+    const res = await post("/v1/charts/" + kind, { ...extra, name: base });
     if (!res.ok) {
       const p = await problemOf(res);
       cap.textContent = caption + ": " + (p.detail || p.title);
