@@ -78,7 +78,13 @@ fn table_name_schema() -> ObjectBuilder {
     ObjectBuilder::new()
         .schema_type(Type::String)
         .enum_values(Some(TableKind::ALL.iter().map(|k| k.name())))
-        .description(Some("A table of the report, answered as text/csv."))
+        .description(Some(
+            "One table of the report as text/csv (with Accept: text/csv, text/*, */* or no \
+             Accept; a 422 beside an Accept that does not take text/csv, or beside include=): a \
+             header row with the unit in each column name, then one row per value, numbers in \
+             their shortest round-trip form (the JSON's digits), null as an empty cell. \
+             continuous_iri needs iri_continuous_m, speed_sweep a range of speeds.",
+        ))
 }
 
 /// The media ranges of an `Accept` header, with their qualities.

@@ -8,24 +8,27 @@ use crate::spectral::report::{ProfileSummary, Report};
 use crate::spectral::response::SpeedResponse;
 use crate::spectral::InvalidInput;
 use serde::Serialize;
+use utoipa::ToSchema;
 
 /// The size the summary of a default analysis stays under (bytes of JSON).
 pub const SUMMARY_MAX_BYTES: usize = 4096;
 
 /// The ISO 8608 figures without the bands the fit used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct IsoSummary<'a> {
     pub class: &'static str,
     pub gd_n0_m3: f64,
     pub waviness: f64,
     pub n0_cpm: f64,
+    #[schema(value_type = RoughnessClass)]
     pub class_bounds: &'a RoughnessClass,
     pub fit_band_cpm: [f64; 2],
+    #[schema(value_type = Option<FreeFit>)]
     pub free_fit: Option<&'a FreeFit>,
 }
 
 /// The IRI figures without the segments.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct IriSummary {
     pub m_per_km: f64,
     pub segment_length_m: f64,
@@ -36,7 +39,7 @@ pub struct IriSummary {
 }
 
 /// A mode without its shape.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct ModeSummary {
     pub index: usize,
     pub label: &'static str,
@@ -49,7 +52,7 @@ pub struct ModeSummary {
 /// order of `speed_kmh` (columns, as rows would repeat each name per speed and 16 speeds would
 /// not fit in [`SUMMARY_MAX_BYTES`]). A figure is `null` where the report's is (no road
 /// input at that speed).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct SpeedColumns {
     pub speed_kmh: Vec<f64>,
     pub vertical_acceleration_rms_m_s2: Vec<Option<f64>>,
@@ -106,8 +109,9 @@ impl SpeedColumns {
 }
 
 /// The summary of a report (`include=summary`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct Summary<'a> {
+    #[schema(value_type = ProfileSummary)]
     pub profile: &'a ProfileSummary,
     pub iso8608: Option<IsoSummary<'a>>,
     pub iri: IriSummary,
@@ -118,6 +122,7 @@ pub struct Summary<'a> {
     pub warning_count: usize,
     /// The report's first warnings, as many as keep the summary under [`SUMMARY_MAX_BYTES`]
     /// (all of them, unless `warning_count` says more).
+    #[schema(value_type = Vec<String>)]
     pub warnings: &'a [String],
 }
 

@@ -18,6 +18,7 @@ use crate::tables;
 use axum::extract::{FromRequest, Multipart, Request, State};
 use axum::http::{header, HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Response};
+use utoipa::openapi::{schema::Schema, Ref, RefOr};
 use utoipa::ToSchema;
 
 /// A multipart upload: the profile as a file, its options as JSON.
@@ -40,6 +41,49 @@ pub struct MultipartUpload {
 #[schema(value_type = String, format = Binary)]
 #[allow(dead_code)]
 pub struct ProfileFile(Vec<u8>);
+
+/// The JSON answer of `POST /v1/analyses`, for the OpenAPI document: the whole report, its
+/// summary (`include=summary`) or some of its top-level sections (`include=psd,iri`).
+pub struct AnalysisJson;
+
+impl utoipa::PartialSchema for AnalysisJson {
+    fn schema() -> RefOr<Schema> {
+        use utoipa::openapi::schema::{AdditionalProperties, AnyOfBuilder, ObjectBuilder, Type};
+        let sections = summary::SECTIONS.iter().fold(
+            ObjectBuilder::new()
+                .schema_type(Type::Object)
+                .description(Some(
+                    "include=<sections>: the report's sections named, each as in Report",
+                ))
+                .min_properties(Some(1))
+                .additional_properties(Some(AdditionalProperties::FreeForm(false))),
+            |o, name| {
+                o.property(
+                    *name,
+                    Ref::new(format!("#/components/schemas/Report/properties/{name}")),
+                )
+            },
+        );
+        AnyOfBuilder::new()
+            .item(Ref::from_schema_name("Report"))
+            .item(Ref::from_schema_name("Summary"))
+            .item(sections)
+            .description(Some(
+                "The report (the default), its summary (include=summary) or some of its sections",
+            ))
+            .into()
+    }
+}
+
+impl utoipa::ToSchema for AnalysisJson {
+    fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
+        use utoipa::PartialSchema;
+        schemas.push(("Report".into(), Report::schema()));
+        <Report as utoipa::ToSchema>::schemas(schemas);
+        schemas.push(("Summary".into(), summary::Summary::schema()));
+        <summary::Summary as utoipa::ToSchema>::schemas(schemas);
+    }
+}
 
 /// Analyse a profile: PSD, ISO 8608 class, IRI, modes and ride response.
 ///
@@ -81,7 +125,7 @@ pub struct ProfileFile(Vec<u8>);
             `summary`, or a list of sections), or with `table=` and `Accept: text/csv` one of its \
             tables as CSV (a header row with the unit in each column name)",
             content(
-                (Report = "application/json"),
+                (AnalysisJson = "application/json"),
                 (String = "text/csv", example = json!("spatial_frequency_cpm,gd_m3\n0.0,1.2e-9\n0.0078125,0.00034\n")),
             )
         ),
