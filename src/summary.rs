@@ -238,7 +238,49 @@ impl Include {
     }
 }
 
-/// `report` shaped as `include` asks, as JSON.
+/// The chosen sections of a report, serialised in the report's order.
+struct Sections<'a> {
+    report: &'a Report,
+    names: &'a [&'static str],
+}
+
+impl Serialize for Sections<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let r = self.report;
+        let mut map = serializer.serialize_map(Some(self.names.len()))?;
+        for name in self.names {
+            match *name {
+                "profile" => map.serialize_entry(name, &r.profile)?,
+                "psd" => map.serialize_entry(name, &r.psd)?,
+                "iso8608" => map.serialize_entry(name, &r.iso8608)?,
+                "iri" => map.serialize_entry(name, &r.iri)?,
+                "vehicle" => map.serialize_entry(name, &r.vehicle)?,
+                "modes" => map.serialize_entry(name, &r.modes)?,
+                "responses" => map.serialize_entry(name, &r.responses)?,
+                // `null` when no range was asked (`Output::check` refuses that first).
+                "speed_sweep" => map.serialize_entry(name, &r.speed_sweep)?,
+                _ => map.serialize_entry(name, &r.warnings)?,
+            }
+        }
+        map.end()
+    }
+}
+
+/// `report` shaped as `include` asks, as JSON text, its fields in the report's order.
+///
+/// # Errors
+/// A serialisation error (not expected: every field of the report serialises).
+pub fn to_json(report: &Report, include: &Include) -> Result<Vec<u8>, serde_json::Error> {
+    match include {
+        Include::Full => serde_json::to_vec(report),
+        Include::Summary => serde_json::to_vec(&summary(report)),
+        Include::Sections(names) => serde_json::to_vec(&Sections { report, names }),
+    }
+}
+
+/// `report` shaped as `include` asks, as a JSON value (its objects' keys sorted, as
+/// `serde_json::Value` keeps them; [`to_json`] writes the report's order).
 ///
 /// # Errors
 /// A serialisation error (not expected: every field of the report serialises).
@@ -246,24 +288,6 @@ pub fn shape(report: &Report, include: &Include) -> Result<serde_json::Value, se
     match include {
         Include::Full => serde_json::to_value(report),
         Include::Summary => serde_json::to_value(summary(report)),
-        Include::Sections(sections) => {
-            let mut out = serde_json::Map::new();
-            for s in sections {
-                let v = match *s {
-                    "profile" => serde_json::to_value(&report.profile)?,
-                    "psd" => serde_json::to_value(&report.psd)?,
-                    "iso8608" => serde_json::to_value(&report.iso8608)?,
-                    "iri" => serde_json::to_value(&report.iri)?,
-                    "vehicle" => serde_json::to_value(report.vehicle)?,
-                    "modes" => serde_json::to_value(&report.modes)?,
-                    "responses" => serde_json::to_value(&report.responses)?,
-                    // `null` when no range was asked (`Output::check` refuses that first).
-                    "speed_sweep" => serde_json::to_value(&report.speed_sweep)?,
-                    _ => serde_json::to_value(&report.warnings)?,
-                };
-                out.insert((*s).to_string(), v);
-            }
-            Ok(serde_json::Value::Object(out))
-        }
+        Include::Sections(names) => serde_json::to_value(Sections { report, names }),
     }
 }

@@ -13,7 +13,7 @@ use crate::request::{
     split_query, AnalysisInputs, AnalysisRequest, AnalysisSettings, QueryOptions, UploadQuery,
 };
 use crate::spectral::{InvalidInput, Report};
-use crate::summary::{self, Include};
+use crate::summary;
 use crate::tables;
 use axum::extract::{FromRequest, Multipart, Request, State};
 use axum::http::{header, HeaderMap, HeaderValue};
@@ -255,11 +255,7 @@ fn analyse(
     let report = inputs.analyze()?;
     let internal = |e: serde_json::Error| AppError::Internal(e.to_string());
     let (body, table) = match output {
-        Output::Json(Include::Full) => (serde_json::to_vec(&report).map_err(internal)?, None),
-        Output::Json(include) => {
-            let shaped = summary::shape(&report, include).map_err(internal)?;
-            (serde_json::to_vec(&shaped).map_err(internal)?, None)
-        }
+        Output::Json(include) => (summary::to_json(&report, include).map_err(internal)?, None),
         Output::Table(kind) => (tables::table(*kind, &report)?.into_bytes(), Some(*kind)),
     };
     Ok(Answer {

@@ -40,6 +40,18 @@ fn examples() -> Vec<(&'static str, &'static str, String, Vec<u8>)> {
             read("examples/profiles/sorel_profile_1.txt"),
         ),
         (
+            "analyses-table-iri-segments.csv",
+            "/v1/analyses?table=iri_segments",
+            "text/plain".into(),
+            read("examples/profiles/sorel_profile_1.txt"),
+        ),
+        (
+            "analyses-summary.json",
+            "/v1/analyses?include=summary",
+            "text/plain".into(),
+            read("examples/profiles/sorel_profile_1.txt"),
+        ),
+        (
             "analyses-csv-two-tracks.json",
             "/v1/analyses?units=mm&speeds_kmh=80&iri_segment_m=200",
             "text/csv".into(),
