@@ -10,7 +10,8 @@ use crate::spectral::InvalidInput;
 use serde::Serialize;
 use utoipa::ToSchema;
 
-/// The size the summary of a default analysis stays under (bytes of JSON).
+/// The size the summary stays under (bytes of JSON): its figures take about 2.3 KB at the
+/// default 3 speeds and 3.8 KB at 16 (one track), and its warnings are cut to fit.
 pub const SUMMARY_MAX_BYTES: usize = 4096;
 
 /// The ISO 8608 figures without the bands the fit used.

@@ -98,6 +98,10 @@ impl utoipa::ToSchema for AnalysisJson {
 /// decimal commas with `;` or tab delimiters; the columns chosen with `station` and `tracks`). An
 /// option may be given in the body or in the query, not both. The report of a text upload names
 /// the columns it used in `profile.columns`.
+///
+/// The answer is the report as JSON; `include=summary` (under 4 KB) or `include=<sections>`
+/// shapes it, and `table=<name>` with `Accept: text/csv` answers one of its tables as CSV
+/// instead, for any body form (these two are query parameters only).
 #[utoipa::path(
     post,
     path = "/v1/analyses",
