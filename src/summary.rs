@@ -1,29 +1,35 @@
 //! Shapes of the report for `include=`: the compact summary a dashboard tile shows, or a chosen
 //! list of its sections. Both are views of the one report, never a second computation.
 
+use crate::spectral::comfort::{ComfortFigures, ComfortReaction};
 use crate::spectral::halfcar::Mode;
 use crate::spectral::iso8608::{FreeFit, Iso8608, RoughnessClass};
 use crate::spectral::report::{ProfileSummary, Report};
+use crate::spectral::response::SpeedResponse;
 use crate::spectral::InvalidInput;
 use serde::Serialize;
+use utoipa::ToSchema;
 
-/// The size the summary of a default analysis stays under (bytes of JSON).
+/// The size the summary stays under (bytes of JSON): its figures take about 2.3 KB at the
+/// default 3 speeds and 3.8 KB at 16 (one track), and its warnings are cut to fit.
 pub const SUMMARY_MAX_BYTES: usize = 4096;
 
 /// The ISO 8608 figures without the bands the fit used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct IsoSummary<'a> {
     pub class: &'static str,
     pub gd_n0_m3: f64,
     pub waviness: f64,
     pub n0_cpm: f64,
+    #[schema(value_type = RoughnessClass)]
     pub class_bounds: &'a RoughnessClass,
     pub fit_band_cpm: [f64; 2],
+    #[schema(value_type = Option<FreeFit>)]
     pub free_fit: Option<&'a FreeFit>,
 }
 
 /// The IRI figures without the segments.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct IriSummary {
     pub m_per_km: f64,
     pub segment_length_m: f64,
@@ -34,7 +40,7 @@ pub struct IriSummary {
 }
 
 /// A mode without its shape.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct ModeSummary {
     pub index: usize,
     pub label: &'static str,
@@ -43,27 +49,86 @@ pub struct ModeSummary {
     pub damping_ratio: f64,
 }
 
-/// A speed's RMS figures without its spectra.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SpeedSummary {
-    pub speed_kmh: f64,
-    pub vertical_acceleration_rms_m_s2: Option<f64>,
-    pub pitch_acceleration_rms_rad_s2: Option<f64>,
-    pub covered_band_hz: Option<[f64; 2]>,
+/// The per-speed figures of the listed speeds, as columns: one value per speed in each, in the
+/// order of `speed_kmh` (columns, as rows would repeat each name per speed and 16 speeds would
+/// not fit in [`SUMMARY_MAX_BYTES`]). A figure is `null` where the report's is (no road
+/// input at that speed).
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct SpeedColumns {
+    pub speed_kmh: Vec<f64>,
+    pub vertical_acceleration_rms_m_s2: Vec<Option<f64>>,
+    pub pitch_acceleration_rms_rad_s2: Vec<Option<f64>>,
+    /// a_wz, ISO 2631-1 (`comfort.weighted_vertical_rms_m_s2`).
+    pub weighted_vertical_rms_m_s2: Vec<Option<f64>>,
+    /// a_v, ISO 2631-1 (`comfort.vibration_total_value_m_s2`).
+    pub vibration_total_value_m_s2: Vec<Option<f64>>,
+    /// The Annex C reactions to a_v (`comfort.reactions`).
+    pub reactions: Vec<Option<Vec<ComfortReaction>>>,
+    /// `tyre_load.front.dlc`.
+    pub dlc_front: Vec<Option<f64>>,
+    /// `tyre_load.rear.dlc`.
+    pub dlc_rear: Vec<Option<f64>>,
+}
+
+impl SpeedColumns {
+    fn of(responses: &[SpeedResponse]) -> Self {
+        let comfort = |f: fn(&ComfortFigures) -> f64| {
+            responses
+                .iter()
+                .map(|r| r.comfort.as_ref().map(f))
+                .collect()
+        };
+        let dlc = |front: bool| {
+            responses
+                .iter()
+                .map(|r| {
+                    r.tyre_load
+                        .map(|l| if front { l.front.dlc } else { l.rear.dlc })
+                })
+                .collect()
+        };
+        Self {
+            speed_kmh: responses.iter().map(|r| r.speed_kmh).collect(),
+            vertical_acceleration_rms_m_s2: responses
+                .iter()
+                .map(|r| r.vertical_acceleration_rms_m_s2)
+                .collect(),
+            pitch_acceleration_rms_rad_s2: responses
+                .iter()
+                .map(|r| r.pitch_acceleration_rms_rad_s2)
+                .collect(),
+            weighted_vertical_rms_m_s2: comfort(|c| c.weighted_vertical_rms_m_s2),
+            vibration_total_value_m_s2: comfort(|c| c.vibration_total_value_m_s2),
+            reactions: responses
+                .iter()
+                .map(|r| r.comfort.as_ref().map(|c| c.reactions.clone()))
+                .collect(),
+            dlc_front: dlc(true),
+            dlc_rear: dlc(false),
+        }
+    }
 }
 
 /// The summary of a report (`include=summary`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct Summary<'a> {
+    #[schema(value_type = ProfileSummary)]
     pub profile: &'a ProfileSummary,
     pub iso8608: Option<IsoSummary<'a>>,
     pub iri: IriSummary,
     pub modes: Vec<ModeSummary>,
-    pub responses: Vec<SpeedSummary>,
+    /// The listed speeds' figures, as columns.
+    pub responses: SpeedColumns,
+    /// How many warnings the report has.
+    pub warning_count: usize,
+    /// The report's first warnings, as many as keep the summary under [`SUMMARY_MAX_BYTES`]
+    /// (all of them, unless `warning_count` says more).
+    #[schema(value_type = Vec<String>)]
     pub warnings: &'a [String],
 }
 
-/// The summary of `report`: borrowed from it, nothing recomputed.
+/// The summary of `report`: borrowed from it, nothing recomputed; the warnings cut to the
+/// first that fit in [`SUMMARY_MAX_BYTES`].
 pub fn summary(report: &Report) -> Summary<'_> {
     let iso = report.iso8608.as_ref().map(|i: &Iso8608| IsoSummary {
         class: i.class,
@@ -75,7 +140,7 @@ pub fn summary(report: &Report) -> Summary<'_> {
         free_fit: i.free_fit.as_ref(),
     });
     let iri = &report.iri;
-    Summary {
+    let mut s = Summary {
         profile: &report.profile,
         iso8608: iso,
         iri: IriSummary {
@@ -86,18 +151,23 @@ pub fn summary(report: &Report) -> Summary<'_> {
             hri_m_per_km: iri.hri.as_ref().map(|h| h.m_per_km),
         },
         modes: report.modes.iter().map(mode).collect(),
-        responses: report
-            .responses
-            .iter()
-            .map(|r| SpeedSummary {
-                speed_kmh: r.speed_kmh,
-                vertical_acceleration_rms_m_s2: r.vertical_acceleration_rms_m_s2,
-                pitch_acceleration_rms_rad_s2: r.pitch_acceleration_rms_rad_s2,
-                covered_band_hz: r.covered_band_hz,
-            })
-            .collect(),
-        warnings: &report.warnings,
+        responses: SpeedColumns::of(&report.responses),
+        warning_count: report.warnings.len(),
+        warnings: &[],
+    };
+    // Each warning adds its JSON string and a comma to the summary without any.
+    let mut size = serde_json::to_vec(&s).map_or(usize::MAX, |v| v.len());
+    let mut fit = 0;
+    for (i, w) in report.warnings.iter().enumerate() {
+        let grows = serde_json::to_vec(w).map_or(usize::MAX, |v| v.len()) + usize::from(i > 0);
+        if size.saturating_add(grows) >= SUMMARY_MAX_BYTES {
+            break;
+        }
+        size += grows;
+        fit += 1;
     }
+    s.warnings = &report.warnings[..fit];
+    s
 }
 
 fn mode(m: &Mode) -> ModeSummary {
@@ -111,7 +181,7 @@ fn mode(m: &Mode) -> ModeSummary {
 }
 
 /// The top-level sections of the report, by their JSON names.
-pub const SECTIONS: [&str; 8] = [
+pub const SECTIONS: [&str; 9] = [
     "profile",
     "psd",
     "iso8608",
@@ -119,6 +189,7 @@ pub const SECTIONS: [&str; 8] = [
     "vehicle",
     "modes",
     "responses",
+    "speed_sweep",
     "warnings",
 ];
 
@@ -168,7 +239,49 @@ impl Include {
     }
 }
 
-/// `report` shaped as `include` asks, as JSON.
+/// The chosen sections of a report, serialised in the report's order.
+struct Sections<'a> {
+    report: &'a Report,
+    names: &'a [&'static str],
+}
+
+impl Serialize for Sections<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let r = self.report;
+        let mut map = serializer.serialize_map(Some(self.names.len()))?;
+        for name in self.names {
+            match *name {
+                "profile" => map.serialize_entry(name, &r.profile)?,
+                "psd" => map.serialize_entry(name, &r.psd)?,
+                "iso8608" => map.serialize_entry(name, &r.iso8608)?,
+                "iri" => map.serialize_entry(name, &r.iri)?,
+                "vehicle" => map.serialize_entry(name, &r.vehicle)?,
+                "modes" => map.serialize_entry(name, &r.modes)?,
+                "responses" => map.serialize_entry(name, &r.responses)?,
+                // `null` when no range was asked (`Output::check` refuses that first).
+                "speed_sweep" => map.serialize_entry(name, &r.speed_sweep)?,
+                _ => map.serialize_entry(name, &r.warnings)?,
+            }
+        }
+        map.end()
+    }
+}
+
+/// `report` shaped as `include` asks, as JSON text, its fields in the report's order.
+///
+/// # Errors
+/// A serialisation error (not expected: every field of the report serialises).
+pub fn to_json(report: &Report, include: &Include) -> Result<Vec<u8>, serde_json::Error> {
+    match include {
+        Include::Full => serde_json::to_vec(report),
+        Include::Summary => serde_json::to_vec(&summary(report)),
+        Include::Sections(names) => serde_json::to_vec(&Sections { report, names }),
+    }
+}
+
+/// `report` shaped as `include` asks, as a JSON value (its objects' keys sorted, as
+/// `serde_json::Value` keeps them; [`to_json`] writes the report's order).
 ///
 /// # Errors
 /// A serialisation error (not expected: every field of the report serialises).
@@ -176,22 +289,6 @@ pub fn shape(report: &Report, include: &Include) -> Result<serde_json::Value, se
     match include {
         Include::Full => serde_json::to_value(report),
         Include::Summary => serde_json::to_value(summary(report)),
-        Include::Sections(sections) => {
-            let mut out = serde_json::Map::new();
-            for s in sections {
-                let v = match *s {
-                    "profile" => serde_json::to_value(&report.profile)?,
-                    "psd" => serde_json::to_value(&report.psd)?,
-                    "iso8608" => serde_json::to_value(&report.iso8608)?,
-                    "iri" => serde_json::to_value(&report.iri)?,
-                    "vehicle" => serde_json::to_value(report.vehicle)?,
-                    "modes" => serde_json::to_value(&report.modes)?,
-                    "responses" => serde_json::to_value(&report.responses)?,
-                    _ => serde_json::to_value(&report.warnings)?,
-                };
-                out.insert((*s).to_string(), v);
-            }
-            Ok(serde_json::Value::Object(out))
-        }
+        Include::Sections(names) => serde_json::to_value(Sections { report, names }),
     }
 }

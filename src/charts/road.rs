@@ -1,7 +1,7 @@
 //! Charts of the road: its PSD against the ISO 8608 classes, segment IRI, continuous IRI.
 
 use super::plot::{render, Axes, Axis, LegendAt, Mark, Panel, Rendered, Scale, Series};
-use super::{colour, ChartError, EMPHASIS, REFERENCE};
+use super::{colour, ChartError, EMPHASIS, REFERENCE, REFERENCE_TEXT};
 use crate::spectral::iso8608;
 use crate::spectral::psd::N0_CPM;
 use crate::spectral::{InvalidInput, Report};
@@ -63,7 +63,7 @@ pub fn psd_chart(report: &Report, source: &str) -> Result<Rendered, ChartError> 
         if let Some(at) = frame.letter_at(class.geometric_mean_m3) {
             series.push(Series {
                 name: None,
-                colour: REFERENCE,
+                colour: REFERENCE_TEXT,
                 mark: Mark::Text {
                     at,
                     text: class.class.to_string(),
@@ -139,14 +139,16 @@ impl LogBox {
         })
     }
 
-    /// Where a class letter goes: on its geometric-mean line near the right edge, or near the
-    /// bottom edge when that is below the box; `None` when the line misses the box.
+    /// Where a class letter goes: just right of the plotting area, level with its geometric-mean
+    /// line where that leaves the box (so no letter sits on the data or on the fitted line), or
+    /// near the bottom edge when the line leaves the box through it; `None` when the line
+    /// misses the box. (Text is drawn with its top-left corner at the point: the letter is
+    /// raised by about half its height.)
     fn letter_at(&self, g_m: f64) -> Option<(f64, f64)> {
         let (dx, dy) = (self.x1 - self.x0, self.y1 - self.y0);
-        let x = self.x1 - 0.06 * dx;
-        let y = Self::at(g_m, x);
-        if y > self.y0 + 0.05 * dy && y < self.y1 - 0.03 * dy {
-            return Some((10f64.powf(x), 10f64.powf(y)));
+        let y = Self::at(g_m, self.x1);
+        if y > self.y0 + 0.02 * dy && y < self.y1 - 0.02 * dy {
+            return Some((10f64.powf(self.x1 + 0.008 * dx), 10f64.powf(y + 0.022 * dy)));
         }
         let y = self.y0 + 0.05 * dy;
         let x = N0_CPM.log10() + (g_m.log10() - y) / 2.0;
@@ -214,6 +216,9 @@ pub struct ContinuousIriSeries<'a> {
     pub station_m: &'a [f64],
     pub m_per_km: &'a [f64],
     pub threshold_m_per_km: f64,
+    /// The base length of the continuous IRI the areas were found on (m): localized roughness
+    /// may be asked on another base than the series drawn.
+    pub areas_base_length_m: f64,
     /// `[start_m, end_m]` of each area above the threshold.
     pub areas: &'a [[f64; 2]],
 }
@@ -261,9 +266,14 @@ pub fn continuous_iri_chart(c: &ContinuousIriSeries, source: &str) -> Result<Ren
             },
         },
     ];
+    let areas_base = if c.areas_base_length_m == c.base_length_m {
+        String::new()
+    } else {
+        format!(" (on a {} m base)", short(c.areas_base_length_m))
+    };
     let axes = Axes {
         caption: format!(
-            "{} m base length, areas above {} m/km shaded",
+            "{} m base length, areas above {} m/km shaded{areas_base}",
             short(c.base_length_m),
             short(c.threshold_m_per_km)
         ),

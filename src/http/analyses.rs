@@ -8,12 +8,17 @@ use super::docs::UploadProblems;
 use super::error::AppError;
 use super::{json_bytes, AppState};
 use crate::formats::upload::UploadReader;
+use crate::output::{Accept, Output, OutputQuery};
 use crate::request::{
-    AnalysisInputs, AnalysisRequest, AnalysisSettings, QueryOptions, UploadQuery,
+    split_query, AnalysisInputs, AnalysisRequest, AnalysisSettings, QueryOptions, UploadQuery,
 };
 use crate::spectral::{InvalidInput, Report};
+use crate::summary;
+use crate::tables;
 use axum::extract::{FromRequest, Multipart, Request, State};
-use axum::response::Response;
+use axum::http::{header, HeaderMap, HeaderValue};
+use axum::response::{IntoResponse, Response};
+use utoipa::openapi::{schema::Schema, Ref, RefOr};
 use utoipa::ToSchema;
 
 /// A multipart upload: the profile as a file, its options as JSON.
@@ -37,6 +42,49 @@ pub struct MultipartUpload {
 #[allow(dead_code)]
 pub struct ProfileFile(Vec<u8>);
 
+/// The JSON answer of `POST /v1/analyses`, for the OpenAPI document: the whole report, its
+/// summary (`include=summary`) or some of its top-level sections (`include=psd,iri`).
+pub struct AnalysisJson;
+
+impl utoipa::PartialSchema for AnalysisJson {
+    fn schema() -> RefOr<Schema> {
+        use utoipa::openapi::schema::{AdditionalProperties, AnyOfBuilder, ObjectBuilder, Type};
+        let sections = summary::SECTIONS.iter().fold(
+            ObjectBuilder::new()
+                .schema_type(Type::Object)
+                .description(Some(
+                    "include=<sections>: the report's sections named, each as in Report",
+                ))
+                .min_properties(Some(1))
+                .additional_properties(Some(AdditionalProperties::FreeForm(false))),
+            |o, name| {
+                o.property(
+                    *name,
+                    Ref::new(format!("#/components/schemas/Report/properties/{name}")),
+                )
+            },
+        );
+        AnyOfBuilder::new()
+            .item(Ref::from_schema_name("Report"))
+            .item(Ref::from_schema_name("Summary"))
+            .item(sections)
+            .description(Some(
+                "The report (the default), its summary (include=summary) or some of its sections",
+            ))
+            .into()
+    }
+}
+
+impl utoipa::ToSchema for AnalysisJson {
+    fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
+        use utoipa::PartialSchema;
+        schemas.push(("Report".into(), Report::schema()));
+        <Report as utoipa::ToSchema>::schemas(schemas);
+        schemas.push(("Summary".into(), summary::Summary::schema()));
+        <summary::Summary as utoipa::ToSchema>::schemas(schemas);
+    }
+}
+
 /// Analyse a profile: PSD, ISO 8608 class, IRI, modes and ride response.
 ///
 /// The body is `application/json` (an `AnalysisRequest`), an upload (`text/csv`, `text/plain` or
@@ -51,11 +99,15 @@ pub struct ProfileFile(Vec<u8>);
 /// option may be given in the body or in the query, not both. The report of a text upload names
 /// the columns it used in `profile.columns`. Any form may be sent with `Content-Encoding: gzip`;
 /// the body limit holds for the inflated bytes too.
+///
+/// The answer is the report as JSON; `include=summary` (under 4 KB) or `include=<sections>`
+/// shapes it, and `table=<name>` with `Accept: text/csv` answers one of its tables as CSV
+/// instead, for any body form (these two are query parameters only).
 #[utoipa::path(
     post,
     path = "/v1/analyses",
     tag = "analyses",
-    params(UploadQuery),
+    params(OutputQuery, UploadQuery),
     request_body(
         description = "The profile and the analysis settings; any form may be gzip (`Content-Encoding: gzip`)",
         content(
@@ -74,23 +126,31 @@ pub struct ProfileFile(Vec<u8>);
         )
     ),
     responses(
-        (status = 200, description = "The analysis", body = Report),
+        (status = 200, description = "The analysis: the report as JSON (`include=` shapes it: \
+            `summary`, or a list of sections), or with `table=` and `Accept: text/csv` one of its \
+            tables as CSV (a header row with the unit in each column name)",
+            content(
+                (AnalysisJson = "application/json"),
+                (String = "text/csv", example = json!("spatial_frequency_cpm,gd_m3\n0.0,1.2e-9\n0.0078125,0.00034\n")),
+            )
+        ),
         UploadProblems,
     )
 )]
 pub async fn create(State(state): State<AppState>, req: Request) -> Result<Response, AppError> {
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
-    let query = parse_query(req.uri().query())?.options()?;
+    let (output, query) = parse_query(req.uri().query(), req.headers())?;
+    let query = query.options()?;
     let upload = read_upload(&state, req, &query).await?;
-    let (body, samples) = state
+    let answer = state
         .compute
         .run(&admission, move || {
-            analyse_to_json(upload, &query, max_samples)
+            analyse(upload, &query, &output, max_samples)
         })
         .await??;
-    metrics::counter!("ridespec_samples_analysed_total").increment(samples as u64);
-    Ok(json_bytes(body))
+    metrics::counter!("ridespec_samples_analysed_total").increment(answer.samples as u64);
+    Ok(answer.into_response())
 }
 
 /// The body of an analysis request (any of its forms) read off the wire.
@@ -147,21 +207,82 @@ impl Upload {
     }
 }
 
-/// The report as JSON, and the samples analysed (all tracks).
-fn analyse_to_json(
-    upload: Upload,
-    query: &QueryOptions,
-    max_samples: usize,
-) -> Result<(Vec<u8>, usize), AppError> {
-    let inputs = upload.into_inputs(query, max_samples)?;
-    let report = inputs.analyze()?;
-    let json = serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))?;
-    Ok((json, inputs.samples()))
+/// The answer of an analysis: its body, as `output` asked, and the samples analysed (all tracks).
+struct Answer {
+    body: Vec<u8>,
+    table: Option<tables::TableKind>,
+    samples: usize,
 }
 
-pub(crate) fn parse_query(query: Option<&str>) -> Result<UploadQuery, AppError> {
-    serde_urlencoded::from_str(query.unwrap_or(""))
-        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()).into())
+impl IntoResponse for Answer {
+    fn into_response(self) -> Response {
+        // The same URL answers JSON or CSV by the Accept header: caches must know.
+        let vary = (header::VARY, HeaderValue::from_static("accept"));
+        match self.table {
+            None => {
+                let mut res = json_bytes(self.body);
+                res.headers_mut().insert(vary.0, vary.1);
+                res
+            }
+            Some(kind) => {
+                let file = format!("attachment; filename=\"{}.csv\"", kind.name());
+                (
+                    [
+                        (
+                            header::CONTENT_TYPE,
+                            HeaderValue::from_static("text/csv; charset=utf-8"),
+                        ),
+                        (
+                            header::CONTENT_DISPOSITION,
+                            HeaderValue::from_str(&file).expect("a table name is ASCII"),
+                        ),
+                        vary,
+                    ],
+                    self.body,
+                )
+                    .into_response()
+            }
+        }
+    }
+}
+
+/// One report, answered as `output` asks: the JSON (whole, summary or sections) or one CSV
+/// table. A table or section of a field the request did not ask for is refused before the
+/// analysis.
+fn analyse(
+    upload: Upload,
+    query: &QueryOptions,
+    output: &Output,
+    max_samples: usize,
+) -> Result<Answer, AppError> {
+    let inputs = upload.into_inputs(query, max_samples)?;
+    output.check(&inputs.options)?;
+    let report = inputs.analyze()?;
+    let internal = |e: serde_json::Error| AppError::Internal(e.to_string());
+    let (body, table) = match output {
+        Output::Json(include) => (summary::to_json(&report, include).map_err(internal)?, None),
+        Output::Table(kind) => (tables::table(*kind, &report)?.into_bytes(), Some(*kind)),
+    };
+    Ok(Answer {
+        body,
+        table,
+        samples: inputs.samples(),
+    })
+}
+
+/// The query string: the output options (`table`, `include`) with the Accept header, and the
+/// rest as an upload query (analysis settings and how to read an upload).
+pub(crate) fn parse_query(
+    query: Option<&str>,
+    headers: &HeaderMap,
+) -> Result<(Output, UploadQuery), AppError> {
+    let (output, rest) = split_query(query, &["table", "include"])?;
+    let output: OutputQuery = serde_urlencoded::from_str(&output)
+        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()))?;
+    let accept = headers
+        .get(header::ACCEPT)
+        .map(|v| v.to_str().unwrap_or("*/*"));
+    Ok((Output::resolve(&output, &Accept::parse(accept))?, rest))
 }
 
 /// The parts of a multipart upload. The profile part is read as it streams, with the read options

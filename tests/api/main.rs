@@ -5,6 +5,7 @@
 mod helpers;
 
 mod batch;
+mod charts;
 mod comfort;
 mod deploy;
 mod endpoints;
@@ -18,4 +19,5 @@ mod openapi;
 mod readonly;
 mod roughness;
 mod socket;
+mod tables;
 mod uploads;
