@@ -16,8 +16,36 @@ const CHARTS = [
   ["acceleration", "Acceleration PSD per speed"],
   ["speed_sweep", "Comfort and DLC against speed"],
 ];
+// The half-car's parameters as the API names them (`vehicle` in a JSON body or a multipart
+// `options` part), with the labels and units the custom-parameter form shows.
+const BODY_PARAMS = [
+  ["body_mass_kg", "Body mass", "kg"],
+  ["pitch_inertia_kg_m2", "Pitch inertia", "kg·m²"],
+  ["cg_to_front_axle_m", "CG to front axle", "m"],
+  ["cg_to_rear_axle_m", "CG to rear axle", "m"],
+];
+const AXLE_PARAMS = [
+  ["suspension_stiffness_n_m", "Suspension stiffness", "N/m"],
+  ["suspension_damping_n_s_m", "Suspension damping", "N·s/m"],
+  ["unsprung_mass_kg", "Unsprung mass", "kg"],
+  ["tyre_stiffness_n_m", "Tyre stiffness", "N/m"],
+  ["tyre_damping_n_s_m", "Tyre damping", "N·s/m"],
+];
+const AXLES = ["front", "rear"];
+// The vehicle select's value for "Custom parameters": never a preset name (those are lower-case
+// words and hyphens).
+const CUSTOM = "custom:";
+// Which form control a problem's `field` names (the query's parameter, or a vehicle parameter).
+const FIELD_CONTROLS = {
+  spacing_m: "spacing", units: "units", distance_units: "distance-units", speeds_kmh: "speeds",
+  speeds: "sweep", vehicle: "vehicle", iri_segment_m: "segment", roughness_threshold_m_per_km: "threshold",
+  iri_units: "iri-units", profile: "file",
+};
 let file = null;
 const urls = [];
+const presets = new Map();
+// The preset the custom parameters were filled from.
+let basePreset = null;
 
 function fmt(v, digits = 3) {
   if (v === null || v === undefined) return "–";
@@ -37,11 +65,31 @@ function row(tbody, cells) {
   return tr;
 }
 
+function clearProblem() {
+  $("problem").hidden = true;
+  document.querySelectorAll("[aria-invalid]").forEach((el) => el.removeAttribute("aria-invalid"));
+}
+
+// The form control a problem's field names, if any: `vehicle.front.unsprung_mass_kg` is that
+// input of the custom parameters.
+function controlOf(field) {
+  if (!field) return null;
+  const param = document.querySelector('#params input[data-field="' + CSS.escape(field) + '"]');
+  if (param && !$("params").hidden) return param;
+  const id = FIELD_CONTROLS[field] || FIELD_CONTROLS[field.split(/[.[]/)[0]];
+  return id ? $(id) : null;
+}
+
 function showProblem(p) {
   $("problem").hidden = false;
   $("problem-title").textContent = p.title || "Error";
   $("problem-detail").textContent = p.detail || "";
-  $("problem-field").textContent = p.field ? "Field: " + p.field : "";
+  let field = p.field ? "Field: " + p.field : "";
+  if (p.field && p.value !== undefined) field += " (value: " + p.value + ")";
+  $("problem-field").textContent = field;
+  const control = controlOf(p.field);
+  if (control) control.setAttribute("aria-invalid", "true");
+  $("problem").scrollIntoView({ block: "nearest" });
 }
 
 async function problemOf(res) {
@@ -55,9 +103,11 @@ async function problemOf(res) {
 // The form's options as a query; `extra` adds or, with null, removes parameters.
 function query(extra) {
   const q = new URLSearchParams();
-  for (const id of ["spacing", "units", "speeds", "vehicle", "segment", "threshold"]) {
+  for (const id of ["spacing", "units", "distance-units", "speeds", "vehicle", "segment", "threshold", "iri-units"]) {
     const el = $(id);
     const v = el.value.trim();
+    // Custom parameters go in the body (an option is given once: the query or the body).
+    if (id === "vehicle" && v === CUSTOM) continue;
     if (v !== "") q.set(el.name, v);
   }
   for (const [k, v] of Object.entries(extra || {})) {
@@ -77,10 +127,104 @@ function needs(name) {
   return {};
 }
 
+// The custom parameters as the API's `vehicle` object, or null when a preset is chosen. A blank
+// field is left out (the service names what is missing; tyre damping defaults to 0); text that is
+// not a number is refused here, naming the field as the service would.
+function customVehicle() {
+  if ($("vehicle").value !== CUSTOM) return null;
+  const vehicle = { front: {}, rear: {} };
+  for (const input of document.querySelectorAll("#params input[data-field]")) {
+    const text = input.value.trim();
+    if (text === "") continue;
+    const v = Number(text);
+    if (!Number.isFinite(v)) {
+      throw { title: "Invalid input", detail: input.dataset.field + ": is not a number", field: input.dataset.field, value: text };
+    }
+    const [, group, name] = input.dataset.field.match(/^vehicle\.(?:(front|rear)\.)?(.+)$/);
+    (group ? vehicle[group] : vehicle)[name] = v;
+  }
+  return vehicle;
+}
+
+// POST the file with the form's options: as text/plain with everything in the query, or, with
+// custom vehicle parameters (which the query cannot carry), as multipart/form-data: the file as
+// the `profile` part and `{"vehicle": {...}}` as the `options` part, the rest still in the query.
+// The analysis, the charts and the CSV tables all go through here, so they describe one vehicle.
 function post(path, extra, accept) {
-  const headers = { "Content-Type": "text/plain" };
+  const headers = {};
   if (accept) headers.Accept = accept;
-  return fetch(path + "?" + query(extra), { method: "POST", headers, body: file });
+  const vehicle = customVehicle();
+  let body = file;
+  if (vehicle) {
+    body = new FormData();
+    body.append("profile", file, file.name);
+    body.append("options", new Blob([JSON.stringify({ vehicle })], { type: "application/json" }));
+  } else {
+    headers["Content-Type"] = "text/plain";
+  }
+  return fetch(path + "?" + query(extra), { method: "POST", headers, body });
+}
+
+// The custom-parameter inputs, made once: the body's four, then a row per axle parameter with
+// its front and rear inputs.
+function buildParams() {
+  const input = (field, label) => {
+    const el = document.createElement("input");
+    el.id = "p-" + field.replace(/^vehicle\./, "").replace(/\./g, "-");
+    el.dataset.field = field;
+    el.inputMode = "decimal";
+    el.autocomplete = "off";
+    el.setAttribute("aria-label", label);
+    return el;
+  };
+  const body = $("params-body");
+  for (const [name, label, unit] of BODY_PARAMS) {
+    const l = document.createElement("label");
+    l.append(label + " (" + unit + ")", input("vehicle." + name, label + " (" + unit + ")"));
+    body.appendChild(l);
+  }
+  const tbody = $("params-axles").tBodies[0];
+  for (const [name, label, unit] of AXLE_PARAMS) {
+    const tr = document.createElement("tr");
+    const th = document.createElement("th");
+    th.scope = "row";
+    th.textContent = label + " (" + unit + ")";
+    tr.appendChild(th);
+    for (const axle of AXLES) {
+      const td = document.createElement("td");
+      td.appendChild(input("vehicle." + axle + "." + name, label + ", " + axle + " (" + unit + ")"));
+      tr.appendChild(td);
+    }
+    tbody.appendChild(tr);
+  }
+}
+
+function fillParams(name) {
+  const v = presets.get(name);
+  if (!v) return;
+  basePreset = name;
+  for (const input of document.querySelectorAll("#params input[data-field]")) {
+    const [, group, key] = input.dataset.field.match(/^vehicle\.(?:(front|rear)\.)?(.+)$/);
+    const value = (group ? v[group] : v)[key];
+    input.value = value === undefined ? "" : String(value);
+    input.removeAttribute("aria-invalid");
+  }
+  $("params-from").textContent = "Filled from the preset " + name + "; edit any value.";
+  $("params-reset").textContent = "Refill from " + name;
+}
+
+// Choosing "Custom parameters" shows them, filled from the preset chosen before (or the last one
+// they were filled from, so that switching back and forth keeps the edits).
+let lastPreset = null;
+function vehicleChanged() {
+  const custom = $("vehicle").value === CUSTOM;
+  if (custom && (basePreset === null || lastPreset !== basePreset)) fillParams(lastPreset);
+  if (!custom) lastPreset = $("vehicle").value;
+  $("params").hidden = !custom;
+}
+
+function distanceUnitsChanged() {
+  $("spacing-unit").textContent = $("distance-units").value || "m";
 }
 
 async function loadPresets() {
@@ -94,6 +238,14 @@ async function loadPresets() {
       o.textContent = p.name;
       o.title = p.description;
       sel.appendChild(o);
+      presets.set(p.name, p.vehicle);
+    }
+    if (presets.size) {
+      const o = document.createElement("option");
+      o.value = CUSTOM;
+      o.textContent = "Custom parameters…";
+      sel.appendChild(o);
+      lastPreset = sel.options[0].value;
     }
   } catch (e) {
     const o = document.createElement("option");
@@ -108,7 +260,7 @@ function setFile(f) {
   $("drop-text").textContent = f ? f.name + " (" + Math.ceil(f.size / 1024) + " KiB)" : "Choose or drop a profile file";
 }
 
-function summary(report) {
+function summary(report, vehicleName) {
   const road = $("road").tBodies[0];
   road.replaceChildren();
   const p = report.profile;
@@ -121,6 +273,15 @@ function summary(report) {
   } else {
     row(road, ["IRI (m/km)", iri.m_per_km.toFixed(2)]).id = "iri";
   }
+  // With iri_units=in_per_mi the report has in/mi beside m/km.
+  if (iri.in_per_mi !== undefined) {
+    if (iri.tracks.length > 1) {
+      row(road, ["MRI (in/mi)", fmt(iri.mri_in_per_mi)]).id = "iri-in";
+      if (iri.hri) row(road, ["HRI (in/mi)", fmt(iri.hri.in_per_mi)]);
+    } else {
+      row(road, ["IRI (in/mi)", fmt(iri.in_per_mi)]).id = "iri-in";
+    }
+  }
   const iso = report.iso8608;
   if (iso) {
     row(road, ["ISO 8608 class", iso.class]).id = "class";
@@ -128,6 +289,7 @@ function summary(report) {
   } else {
     row(road, ["ISO 8608 class", "none (see warnings)"]).id = "class";
   }
+  $("modes").caption.textContent = "Modes — " + (vehicleName || "vehicle");
   const modes = $("modes").tBodies[0];
   modes.replaceChildren();
   for (const m of report.modes) row(modes, [m.label, fmt(m.natural_frequency_hz), fmt(m.damping_ratio)]);
@@ -169,7 +331,7 @@ function downloads(jsonText, base) {
     }
     a.addEventListener("click", async (ev) => {
       ev.preventDefault();
-      $("problem").hidden = true;
+      clearProblem();
       try {
         const res = await post("/v1/analyses", { ...extra, table: t }, "text/csv");
         if (!res.ok) return showProblem(await problemOf(res));
@@ -180,7 +342,7 @@ function downloads(jsonText, base) {
         link.download = base + "-" + t + ".csv";
         link.click();
       } catch (e) {
-        showProblem({ title: "Download failed", detail: String(e) });
+        showProblem(e && e.title ? e : { title: "Download failed", detail: String(e) });
       }
     });
     box.appendChild(a);
@@ -224,8 +386,15 @@ async function charts(base) {
 
 async function analyse(ev) {
   ev.preventDefault();
-  $("problem").hidden = true;
+  clearProblem();
   if (!file) return showProblem({ title: "No profile", detail: "Choose or drop a profile file first.", field: "profile" });
+  try {
+    customVehicle();
+  } catch (p) {
+    $("results").hidden = true;
+    $("status").textContent = "";
+    return showProblem(p);
+  }
   urls.splice(0).forEach((u) => URL.revokeObjectURL(u));
   $("run").disabled = true;
   $("status").textContent = "Analysing " + file.name + "…";
@@ -241,7 +410,8 @@ async function analyse(ev) {
     const report = JSON.parse(text);
     const base = file.name;
     $("results-title").textContent = "Summary — " + base;
-    summary(report);
+    const sel = $("vehicle");
+    summary(report, sel.value === CUSTOM ? "custom parameters" : sel.value);
     downloads(text, base.replace(/\.[^.]*$/, ""));
     $("results").hidden = false;
     $("status").textContent = "Drawing the charts…";
@@ -265,4 +435,9 @@ drop.addEventListener("drop", (e) => {
 });
 $("file").addEventListener("change", (e) => setFile(e.target.files[0] || null));
 $("form").addEventListener("submit", analyse);
+$("vehicle").addEventListener("change", vehicleChanged);
+$("distance-units").addEventListener("change", distanceUnitsChanged);
+$("params-reset").addEventListener("click", () => fillParams(basePreset));
+buildParams();
+distanceUnitsChanged();
 loadPresets();
