@@ -13,6 +13,34 @@ const profile = `${root}/examples/profiles/sorel_profile_1.txt`;
 const flags = ["--no-sandbox", "--headless", "--disable-gpu", "--disable-background-networking",
   "--disable-component-update", "--disable-sync", "--no-first-run"];
 
+// How far the page is wider than its viewport (0: no sideways scrolling).
+const overflow = (page) => page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+
+// `shown` (a table's text) is `exact` to the digits it shows: within half a unit of its last one.
+function assertShown(shown, exact, what) {
+  assert.match(shown, /^[0-9]+(\.[0-9]+)?$/, `${what}: ${shown}`);
+  const decimals = (shown.split(".")[1] || "").length;
+  assert.ok(Math.abs(Number(shown) - exact) <= 0.5 * 10 ** -decimals + 1e-12, `${what}: ${shown} shown, ${exact} exact`);
+}
+
+async function postJson(path, body) {
+  const res = await fetch(base + path, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+  assert.equal(res.status, 200, `${path}: ${res.status}`);
+  return res.json();
+}
+
+// The modes table as { label: [f_n, zeta] } (the page's text).
+const modesOf = (page) => page.$$eval("#modes tbody tr", (rows) =>
+  Object.fromEntries(rows.map((r) => [r.cells[0].textContent, [r.cells[1].textContent, r.cells[2].textContent]])));
+
+// Analyse and wait until it is over (the submit handler says "Analysing…" and disables the
+// button before its first await, so the click returns with the run under way).
+async function run(page) {
+  await page.click("#run");
+  await page.waitForFunction(() => ["Done.", ""].includes(document.querySelector("#status").textContent)
+    && !document.querySelector("#run").disabled, null, { timeout: 60000 });
+}
+
 test("the page analyses the Sorel profile and shows its IRI, class and charts", async () => {
   assert.ok(base && root, "RIDESPEC_BASE and RIDESPEC_ROOT are set");
   const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: flags });
@@ -40,6 +68,7 @@ test("the page analyses the Sorel profile and shows its IRI, class and charts", 
       for (const i of [1, 2, 3, 4, 6, 7]) assert.match(speeds[2][i], /^[0-9.e-]+$/, `column ${i}: ${speeds[2][i]}`);
       assert.match(speeds[2][5], /uncomfortable/);
       await page.screenshot({ path: `${out}/page-${name}.png`, fullPage: true });
+      assert.equal(await overflow(page), 0, "nothing wider than the viewport");
 
       // Every CSV link downloads its table: a header row with units, then rows of numbers.
       const tables = await page.$$eval("#downloads a[data-table]", (as) => as.map((a) => a.dataset.table));
@@ -63,6 +92,132 @@ test("the page analyses the Sorel profile and shows its IRI, class and charts", 
       await page.click("#run");
       await page.waitForSelector("#problem:not([hidden])");
       assert.match(await page.textContent("#problem-field"), /speeds_kmh/);
+      assert.equal(await page.getAttribute("#speeds", "aria-invalid"), "true");
+      await page.close();
+    }
+  } finally {
+    await browser.close();
+  }
+});
+
+test("custom vehicle parameters: the preset's give its modes, a doubled body mass the modes endpoint's, a negative one a problem", async () => {
+  const [preset] = await (await fetch(base + "/v1/vehicle/presets")).json();
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: flags });
+  try {
+    for (const [name, viewport] of [["wide", { width: 1280, height: 900 }], ["narrow", { width: 390, height: 844 }]]) {
+      const page = await browser.newPage({ viewport });
+      const pageErrors = [];
+      const consoleErrors = [];
+      page.on("pageerror", (e) => pageErrors.push(String(e)));
+      page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
+      // Every POST the page makes: its path, query and content type.
+      const posts = [];
+      page.on("request", (r) => {
+        if (r.method() === "POST") posts.push({ url: new URL(r.url()), type: r.headers()["content-type"] || "" });
+      });
+      await page.goto(base + "/");
+      await page.waitForSelector("#vehicle option", { state: "attached" });
+      await page.setInputFiles("#file", profile);
+
+      // The units the service reads, offered by the form.
+      const values = (id) => page.$$eval(`#${id} option`, (os) => os.map((o) => o.value));
+      assert.deepEqual(await values("units"), ["", "mm", "in"]);
+      assert.deepEqual(await values("distance-units"), ["", "ft"]);
+      assert.deepEqual(await values("iri-units"), ["", "in_per_mi"]);
+      await page.selectOption("#distance-units", "ft");
+      assert.equal(await page.textContent("#spacing-unit"), "ft");
+      await page.selectOption("#distance-units", "");
+
+      // The preset, with the IRI in in/mi beside m/km (1 m/km = 63.36 in/mi).
+      await page.selectOption("#iri-units", "in_per_mi");
+      await run(page);
+      assert.equal(await page.textContent("#status"), "Done.");
+      assert.equal(await page.textContent("#iri td"), "3.34");
+      const report = JSON.parse(await page.evaluate(async () => (await fetch(document.querySelector("#downloads a").href)).text()));
+      assertShown(await page.textContent("#iri-in td"), report.iri.in_per_mi, "IRI in/mi");
+      assert.ok(Math.abs(report.iri.in_per_mi - report.iri.m_per_km * 63.36) < 1e-9);
+      assert.ok(posts.every((p) => p.url.searchParams.get("iri_units") === "in_per_mi"));
+      await page.selectOption("#iri-units", "");
+      const presetModes = await modesOf(page);
+      assert.equal(presetModes["body bounce"][0], "1.032");
+
+      // Custom parameters, filled from the preset: the same modes as the preset's, and as the
+      // modes endpoint's for that vehicle, sent as multipart for the analysis, charts and tables.
+      assert.equal(await page.isHidden("#params"), true);
+      await page.selectOption("#vehicle", "custom:");
+      assert.equal(await page.isVisible("#params"), true);
+      assert.equal(await page.inputValue("#p-body_mass_kg"), String(preset.vehicle.body_mass_kg));
+      assert.equal(await page.inputValue("#p-rear-tyre_stiffness_n_m"), String(preset.vehicle.rear.tyre_stiffness_n_m));
+      assert.equal(await page.$$eval("#params input", (is) => is.filter((i) => i.value !== "").length), 14);
+      assert.equal(await overflow(page), 0, "the parameters fit the viewport");
+      await page.screenshot({ path: `${out}/page-custom-${name}.png`, fullPage: true });
+      posts.length = 0;
+      await run(page);
+      assert.equal(await page.textContent("#status"), "Done.");
+      assert.deepEqual(await modesOf(page), presetModes);
+      const same = await postJson("/v1/vehicle/modes", { vehicle: preset.vehicle });
+      const shown = await modesOf(page);
+      for (const m of same.modes) {
+        assertShown(shown[m.label][0], m.natural_frequency_hz, `${m.label} f_n`);
+        assertShown(shown[m.label][1], m.damping_ratio, `${m.label} zeta`);
+      }
+      assert.match(await page.textContent("#modes caption"), /custom parameters/);
+      const charts = await page.$$eval("img.chart", (imgs) => imgs.filter((i) => i.complete && i.naturalWidth > 0).length);
+      assert.equal(charts, 6, `${charts} charts shown`);
+      const [download] = await Promise.all([
+        page.waitForEvent("download"),
+        page.click('#downloads a[data-table="responses"]'),
+      ]);
+      const lines = (await readFile(await download.path(), "utf8")).trim().split("\n");
+      assert.match(lines[1], /^[-0-9.e,]+$/);
+      assert.equal(posts.length, 1 + 6 + 1, posts.map((p) => p.url.pathname).join(" "));
+      for (const p of posts) {
+        assert.match(p.type, /^multipart\/form-data; boundary=/, p.url.pathname);
+        assert.equal(p.url.searchParams.has("vehicle"), false, `${p.url}: vehicle in the query too`);
+      }
+
+      // Twice the body mass: the body bounce the modes endpoint answers for that vehicle.
+      await page.fill("#p-body_mass_kg", String(2 * preset.vehicle.body_mass_kg));
+      await run(page);
+      assert.equal(await page.textContent("#status"), "Done.");
+      const heavy = await postJson("/v1/vehicle/modes", { vehicle: { ...preset.vehicle, body_mass_kg: 2 * preset.vehicle.body_mass_kg } });
+      const heavyShown = await modesOf(page);
+      const bounce = heavy.modes.find((m) => m.label === "body bounce");
+      assertShown(heavyShown["body bounce"][0], bounce.natural_frequency_hz, "heavy body bounce");
+      assert.notEqual(heavyShown["body bounce"][0], presetModes["body bounce"][0]);
+      for (const m of heavy.modes) assertShown(heavyShown[m.label][0], m.natural_frequency_hz, `heavy ${m.label}`);
+      assert.deepEqual(pageErrors, []);
+      assert.deepEqual(consoleErrors, []);
+
+      // A negative mass: the service's problem, naming the field, and that input marked.
+      await page.fill("#p-body_mass_kg", "-750");
+      await run(page);
+      assert.equal(await page.isVisible("#problem"), true);
+      assert.equal(await page.textContent("#problem-title"), "Invalid input");
+      assert.match(await page.textContent("#problem-detail"), /vehicle\.body_mass_kg: must be greater than zero/);
+      assert.match(await page.textContent("#problem-field"), /vehicle\.body_mass_kg/);
+      assert.equal(await page.getAttribute("#p-body_mass_kg", "aria-invalid"), "true");
+      assert.equal(await page.isHidden("#results"), true);
+      // Text that is no number is refused before anything is sent.
+      await page.fill("#p-body_mass_kg", "heavy");
+      posts.length = 0;
+      await run(page);
+      assert.match(await page.textContent("#problem-field"), /vehicle\.body_mass_kg/);
+      assert.equal(posts.length, 0);
+      await page.screenshot({ path: `${out}/page-problem-${name}.png`, fullPage: true });
+      assert.deepEqual(pageErrors, []);
+      assert.ok(consoleErrors.every((e) => /status of 422/.test(e)), consoleErrors.join("; "));
+
+      // Back to the preset: the query names it again and the body is text.
+      await page.selectOption("#vehicle", preset.name);
+      assert.equal(await page.isHidden("#params"), true);
+      posts.length = 0;
+      await run(page);
+      assert.equal(await page.textContent("#status"), "Done.");
+      assert.deepEqual(await modesOf(page), presetModes);
+      assert.equal(posts[0].url.searchParams.get("vehicle"), preset.name);
+      assert.match(posts[0].type, /^text\/plain/);
+      assert.deepEqual(pageErrors, []);
       await page.close();
     }
   } finally {
