@@ -56,6 +56,7 @@ fn crg(rows: usize, binary: bool) -> Vec<u8> {
         if binary { "KRBI" } else { "LRFI" }
     )
     .into_bytes();
+    let data_start = out.len();
     for v in &z {
         for s in [0.9, 1.0, 1.1] {
             if binary {
@@ -68,7 +69,8 @@ fn crg(rows: usize, binary: bool) -> Vec<u8> {
             out.push(b'\n');
         }
     }
-    while binary && out.len() % 80 != 0 {
+    // Padding to whole 80-byte records of the data part (the header before it may be any length).
+    while binary && (out.len() - data_start) % 80 != 0 {
         out.extend_from_slice(&f32::NAN.to_be_bytes());
     }
     out
