@@ -10,56 +10,244 @@ const POW10: [f64; 16] = [
 /// is not a number.
 const MAX_COMMA_NUMBER_BYTES: usize = 64;
 
+/// `10^n` for the digit counts of the fast path's parts (0 to 16).
+const POW10_U64: [u64; 17] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+    10_000_000_000,
+    100_000_000_000,
+    1_000_000_000_000,
+    10_000_000_000_000,
+    100_000_000_000_000,
+    1_000_000_000_000_000,
+    10_000_000_000_000_000,
+];
+
 /// The number at the start of `s` and its length in bytes, or `None` if none starts there;
 /// `DEC` is the decimal separator (`b'.'` or `b','`).
 ///
-/// Plain decimals of at most 15 digits (`[-+]ddd[.ddd]`, what profilers write) take Clinger's
-/// fast path: the digits as an integer below 2^53 divided by an exact power of ten, one correctly
-/// rounded IEEE division, so the result is the nearest double, bit for bit what `fast-float2` (or
-/// `str::parse`) returns, at a third of its cost on this input. Everything else — exponents, more
-/// digits, `inf` — goes to `fast-float2` (with a decimal comma, on a copy where the comma is a
-/// point and a point ends the number: `1.234,5` is not read as a thousands separator).
+/// Plain decimals take [`plain_decimal`]; everything else — exponents, more than 15 digits,
+/// `inf` — goes to `fast-float2` (with a decimal comma, on a copy where the comma is a point and
+/// a point ends the number: `1.234,5` is not read as a thousands separator).
 #[inline]
 pub(crate) fn parse_number<const DEC: u8>(s: &[u8]) -> Option<(f64, usize)> {
-    let (negative, mut i) = match s.first() {
-        Some(b'-') => (true, 1),
-        Some(b'+') => (false, 1),
-        _ => (false, 0),
-    };
-    let mut mantissa: u64 = 0;
-    let int_start = i;
-    while i < s.len() && s[i].is_ascii_digit() {
-        mantissa = mantissa
-            .wrapping_mul(10)
-            .wrapping_add(u64::from(s[i] - b'0'));
-        i += 1;
+    match plain_decimal::<DEC>(s, 0) {
+        Some((v, n)) if !matches!(s.get(n), Some(b'e' | b'E')) => Some((v, n)),
+        _ if DEC == b'.' => partial(s),
+        _ => partial_with_comma(s),
     }
-    let mut digits = i - int_start;
-    let mut fraction = 0;
-    if i < s.len() && s[i] == DEC {
-        i += 1;
-        let frac_start = i;
-        while i < s.len() && s[i].is_ascii_digit() {
-            mantissa = mantissa
-                .wrapping_mul(10)
-                .wrapping_add(u64::from(s[i] - b'0'));
-            i += 1;
+}
+
+/// Clinger's fast path: the plain decimal (`[-+]ddd[.ddd]`, 1 to 15 digits, what profilers
+/// write) at `s[i..]` as its value and the offset just past it, or `None` (no digits, more than
+/// 15) for the caller to read another way. What follows is the caller's to check: after an `e`
+/// the number goes on.
+///
+/// Exact: the digits as an integer below 10^15 < 2^53, so exact as i64 and as f64, divided by
+/// an exactly representable power of ten (10^0 to 10^15) is one correctly rounded IEEE
+/// division of two exact operands, so the result is the double nearest the decimal, bit for bit
+/// what `fast-float2` or `str::parse` return. The digits are read eight at a time ([`one_load`],
+/// [`digit_runs`]), which gives the same integer as reading them one by one.
+#[inline(always)]
+pub(crate) fn plain_decimal<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    let sign = s.get(i).copied();
+    let negative = sign == Some(b'-');
+    i += usize::from(negative || sign == Some(b'+'));
+    let (mantissa, fraction, end) = if s.len() < 8 {
+        // A cell read on its own: too short for a load, digit by digit.
+        short_digits::<DEC>(s, i)?
+    } else {
+        match one_load::<DEC>(s, i) {
+            Load::Read(found) => found,
+            Load::NotANumber => return None,
+            Load::Longer => digit_runs::<DEC>(s, i)?,
         }
-        fraction = i - frac_start;
-        digits += fraction;
+    };
+    // Both give 1 to 15 digits. i64 converts to f64 in one instruction, u64 does not on x86-64;
+    // the sign is set after the division so that "-0" stays -0.0.
+    let v = (mantissa as i64) as f64 / POW10[fraction];
+    Some((
+        f64::from_bits(v.to_bits() | (u64::from(negative) << 63)),
+        end,
+    ))
+}
+
+/// `b'0'` in every byte: a load XORed with it holds each digit's value in its byte.
+const ZEROS: u64 = 0x3030_3030_3030_3030;
+
+/// What one load of a plain decimal's digits found.
+enum Load {
+    /// (mantissa, digits after the separator, end): 1 to 7 digits.
+    Read((u64, usize, usize)),
+    /// No digit before or after a separator: not a plain decimal.
+    NotANumber,
+    /// Digits that may go on past the load.
+    Longer,
+}
+
+/// The digits of a plain decimal at `s[i..]` (after its sign), when there are at most 7 and they
+/// and their separator lie in the eight bytes from `i` (`4999.95`, `47.8900`).
+///
+/// One load: the bytes before the separator are kept and the bytes after it shifted down one
+/// byte over it, which leaves the digits of both parts as one run whose value is the mantissa.
+/// The flags of [`not_digits`] are per byte, so the same shift of the flags flags the joined
+/// bytes (exactly up to their first non-digit: the separator, `.` or `,`, never carries), and
+/// the byte shifted in at the top is flagged as no digit. A run reaching that 7th byte may go on
+/// past the load: then the byte after the load decides.
+#[inline(always)]
+fn one_load<const DEC: u8>(s: &[u8], i: usize) -> Load {
+    let Some(x) = load8(s, i) else {
+        return Load::NotANumber; // `i` past the end
+    };
+    let t = x ^ ZEROS;
+    let flags = not_digits(t);
+    let int = first_flagged(flags);
+    if int == 8 {
+        return Load::Longer;
     }
-    let exponent_follows = i < s.len() && matches!(s[i], b'e' | b'E');
-    if digits == 0 || digits > 15 || exponent_follows {
-        return if DEC == b'.' {
-            partial(s)
-        } else {
-            partial_with_comma(s)
+    if (t >> (8 * int)) as u8 != DEC ^ b'0' {
+        return match int {
+            0 => Load::NotANumber,
+            _ => Load::Read((digits_value(t, int), 0, i + int)),
         };
     }
-    // Below 2^53, so exact as i64 and as f64 (i64 converts in one instruction, u64 does not on
-    // x86-64); the sign is set after the division so that "-0" stays -0.0.
-    let v = (mantissa as i64) as f64 / POW10[fraction];
-    Some((f64::from_bits(v.to_bits() | (u64::from(negative) << 63)), i))
+    let below = (1u64 << (8 * int)) - 1;
+    let joined = (t & below) | ((t >> 8) & !below);
+    // The flags below the separator are clear: those bytes are the integer part's digits.
+    let digits = first_flagged(((flags >> 8) & !below) | (0x80 << 56));
+    if digits == 0 {
+        return Load::NotANumber;
+    }
+    if digits == 7 && s.get(i + 8).is_some_and(u8::is_ascii_digit) {
+        return Load::Longer;
+    }
+    Load::Read((digits_value(joined, digits), digits - int, i + 1 + digits))
+}
+
+/// The digits of a plain decimal at `s[i..]` (after its sign) as [`one_load`] gives them, digit
+/// by digit, in an `s` of fewer than 8 bytes (so at most 7 digits).
+#[inline]
+fn short_digits<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(u64, usize, usize)> {
+    let mut mantissa = 0;
+    let mut digits = 0;
+    let mut fraction = 0;
+    let mut point = false;
+    while let Some(&b) = s.get(i) {
+        if b.is_ascii_digit() {
+            mantissa = mantissa * 10 + u64::from(b - b'0');
+            digits += 1;
+            fraction += usize::from(point);
+        } else if b == DEC && !point {
+            point = true;
+        } else {
+            break;
+        }
+        i += 1;
+    }
+    (digits > 0).then_some((mantissa, fraction, i))
+}
+
+/// The digits of a plain decimal at `s[i..]` (after its sign) as [`one_load`] gives them, read as
+/// a run before the separator and a run after it; `None` for none or more than 15.
+#[inline]
+fn digit_runs<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(u64, usize, usize)> {
+    let (int, int_digits) = digit_run(s, i);
+    if int_digits > 15 {
+        return None;
+    }
+    i += int_digits;
+    if s.get(i) != Some(&DEC) {
+        return (int_digits > 0).then_some((int, 0, i));
+    }
+    let (frac, frac_digits) = digit_run(s, i + 1);
+    let digits = int_digits + frac_digits;
+    if digits == 0 || digits > 15 {
+        return None;
+    }
+    Some((
+        int * POW10_U64[frac_digits] + frac,
+        frac_digits,
+        i + 1 + frac_digits,
+    ))
+}
+
+/// The run of ASCII digits at `s[i..]`: its value and its length, the length capped at 16 (a run
+/// of 16 or more is past the fast path's 15 digits, and its value is then meaningless).
+///
+/// Eight bytes at a time in a `u64`, as [`one_load`]; `s` holds at least 8 bytes.
+#[inline(always)]
+fn digit_run(s: &[u8], i: usize) -> (u64, usize) {
+    let t = load8(s, i).unwrap_or(0) ^ ZEROS;
+    let n = first_flagged(not_digits(t));
+    if n < 8 {
+        return (digits_value(t, n), n);
+    }
+    let high = digits_value(t, 8);
+    let t = load8(s, i + 8).unwrap_or(0) ^ ZEROS;
+    let m = first_flagged(not_digits(t));
+    (high * POW10_U64[m] + digits_value(t, m), 8 + m)
+}
+
+/// Eight bytes of `s` from `i`, the first in the lowest byte (SWAR: a byte a lane), bytes past
+/// the end of `s` 0 (not a digit, not a separator); `None` when `s` is shorter than 8 bytes.
+#[inline(always)]
+fn load8(s: &[u8], i: usize) -> Option<u64> {
+    let word = |at: usize| u64::from_le_bytes(s[at..at + 8].try_into().unwrap());
+    if i + 8 <= s.len() {
+        Some(word(i))
+    } else if s.len() >= 8 && i <= s.len() {
+        // The last eight bytes, shifted down so that `s[i]` is the lowest: the last number of a
+        // line read on its own takes one load too.
+        Some(
+            word(s.len() - 8)
+                .checked_shr(8 * (i + 8 - s.len()) as u32)
+                .unwrap_or(0),
+        )
+    } else {
+        None
+    }
+}
+
+/// The bytes of `t` (a load XORed with [`ZEROS`]) that are not ASCII digits, flagged in their
+/// high nibble: a digit's byte is its value, 0 to 9, and a value plus 6 stays below 16 exactly
+/// when it is at most 9. Exact up to and including the first flagged byte, which is all that is
+/// read of it: adding 6 carries into the next byte only out of a byte of 0xFA or more, itself
+/// flagged.
+#[inline(always)]
+fn not_digits(t: u64) -> u64 {
+    (t | t.wrapping_add(0x0606_0606_0606_0606)) & 0xF0F0_F0F0_F0F0_F0F0
+}
+
+/// The index of the first flagged byte, from the lowest (8 if none).
+#[inline(always)]
+fn first_flagged(flags: u64) -> usize {
+    (flags.trailing_zeros() / 8) as usize
+}
+
+/// The value of the first `n` (0 to 8) bytes of `t`, digit values 0 to 9, the first the most
+/// significant. Shifted up by 8 - n bytes they are the eight digits of the same number with
+/// leading zeros (the bytes after them are shifted out), which the usual three multiplications
+/// combine: pairs (10 a + b, each at most 99, no carry), then 10^6 p0 + 10^4 p1 + 100 p2 + p3 in
+/// the high half of two products whose low halves stay below 2^32.
+#[inline(always)]
+fn digits_value(t: u64, n: usize) -> u64 {
+    const PAIRS: u64 = 0x0000_00FF_0000_00FF;
+    let Some(d) = t.checked_shl(8 * (8 - n as u32)) else {
+        return 0; // n == 0
+    };
+    let d = d.wrapping_mul(10).wrapping_add(d >> 8);
+    ((d & PAIRS)
+        .wrapping_mul(100 + (1_000_000 << 32))
+        .wrapping_add(((d >> 16) & PAIRS).wrapping_mul(1 + (10_000 << 32))))
+        >> 32
 }
 
 fn partial(s: &[u8]) -> Option<(f64, usize)> {
@@ -154,6 +342,77 @@ mod tests {
                 && parse_number::<b'.'>(b"-").is_none()
                 && parse_number::<b'.'>(b".").is_none()
         );
+    }
+
+    /// The eight-at-a-time digits against `str::parse` on decimals of 0 to 20 digits, leading
+    /// zeros, a sign or none, every follower the reader meets (a delimiter, a line end, an
+    /// exponent, a digit past the limit, the end of the buffer), at every offset in a buffer so
+    /// that both the full and the short loads are taken.
+    #[test]
+    fn plain_decimals_read_eight_digits_at_a_time_as_the_standard_parser_does() {
+        let mut rng = crate::spectral::synthetic::SplitMix64::new(11);
+        let mut checked = 0;
+        for _ in 0..400_000 {
+            let int = (rng.next_u64() % 18) as usize;
+            let frac = (rng.next_u64() % 18) as usize;
+            let point = rng.next_u64() % 4 != 0;
+            let mut t = String::new();
+            match rng.next_u64() % 4 {
+                0 => t.push('-'),
+                1 => t.push('+'),
+                _ => {}
+            }
+            let zeros = rng.next_u64() % 3 == 0;
+            for d in 0..int + if point { 0 } else { frac } {
+                let digit = if zeros && d < 4 {
+                    0
+                } else {
+                    rng.next_u64() % 10
+                };
+                t.push(char::from(b'0' + digit as u8));
+            }
+            if point {
+                t.push('.');
+                for _ in 0..frac {
+                    t.push(char::from(b'0' + (rng.next_u64() % 10) as u8));
+                }
+            }
+            let follower = [",", ";", "\n", "\r\n", " ", "e5", "E-2", "", "x", "-"];
+            let follow = follower[(rng.next_u64() % follower.len() as u64) as usize];
+            let lead = "1234567,"[..(rng.next_u64() % 9) as usize].to_owned();
+            let buf = format!("{lead}{t}{follow}");
+            let got = plain_decimal::<b'.'>(buf.as_bytes(), lead.len());
+            let digits = t.bytes().filter(u8::is_ascii_digit).count();
+            let plain = (1..=15).contains(&digits);
+            match (got, t.parse::<f64>()) {
+                (Some((v, end)), Ok(want)) if plain => {
+                    assert_eq!(v.to_bits(), want.to_bits(), "{buf:?}");
+                    assert_eq!(end, lead.len() + t.len(), "{buf:?}");
+                    checked += 1;
+                }
+                (None, _) if !plain => {}
+                (got, want) => panic!("{buf:?}: {got:?}, str::parse {want:?}"),
+            }
+            // Through `parse_number` (the fallback included: exponents, more than 15 digits)
+            // too, with a decimal comma (where a `,` after the number is not a part of it).
+            if follow == "," {
+                continue;
+            }
+            let c = format!("{}{follow}", t.replace('.', ","));
+            let spelled = if follow.starts_with(['e', 'E']) {
+                format!("{t}{follow}")
+            } else {
+                t.clone()
+            };
+            match (parse_number::<b','>(c.as_bytes()), spelled.parse::<f64>()) {
+                (Some((v, n)), Ok(want)) => {
+                    assert_eq!((v.to_bits(), n), (want.to_bits(), spelled.len()), "{c:?}");
+                }
+                (None, Err(_)) => {}
+                (got, want) => panic!("{c:?}: {got:?}, str::parse {want:?}"),
+            }
+        }
+        assert!(checked > 100_000, "{checked}");
     }
 
     #[test]
