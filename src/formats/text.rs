@@ -1,6 +1,8 @@
 //! [`TextReader`]: delimited text read incrementally, chunk by chunk as a request body arrives.
 //!
-//! Plain numbers take a fast path (no split, no allocation: fields parsed in place, left to
+//! Once the delimiter, the decimal separator and the columns are known, runs of plain lines are
+//! read straight from the chunk in one pass (`plain.rs`). Any other line is read on its own:
+//! plain numbers take a fast path (no split, no allocation: fields parsed in place, left to
 //! right); a line it cannot read whole — a header, a quoted field, a blank or `NaN` cell, a
 //! malformed number — is read again field by field by `fields::split`, which decides.
 
@@ -12,6 +14,7 @@ use super::{
 use crate::spectral::InvalidInput;
 
 mod detect;
+mod plain;
 mod row;
 
 /// The UTF-8 byte order mark a spreadsheet may put before the first line.
@@ -67,6 +70,7 @@ pub struct TextReader {
     /// giving numbers): split once the first data line decides.
     pending_header: Option<Vec<u8>>,
     table: Table,
+    plain: plain::Plain,
     fields: Vec<f64>,
     spans: Vec<Span>,
     scratch: Vec<u8>,
@@ -88,6 +92,7 @@ impl TextReader {
             decimal: DecimalState::Point,
             pending_header: None,
             table: Table::default(),
+            plain: plain::Plain::default(),
             fields: Vec::with_capacity(MAX_COLUMNS + 1),
             spans: Vec::with_capacity(MAX_COLUMNS + 1),
             scratch: Vec::new(),
@@ -121,9 +126,14 @@ impl TextReader {
     /// The first line refused (see [`UploadError`]), naming its line and column.
     pub fn feed(&mut self, chunk: &[u8]) -> Result<(), UploadError> {
         let mut start = 0;
-        for end in memchr::memchr_iter(b'\n', chunk) {
-            self.piece(&chunk[start..end])?;
-            start = end + 1;
+        loop {
+            // Plain lines in one pass; the first line that is not (or the carry's) line by line.
+            start = self.plain_lines(chunk, start);
+            let Some(n) = memchr::memchr(b'\n', &chunk[start..]) else {
+                break;
+            };
+            self.piece(&chunk[start..start + n])?;
+            start += n + 1;
         }
         self.carry.extend_from_slice(&chunk[start..]);
         self.check_carry()

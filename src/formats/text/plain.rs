@@ -1,0 +1,207 @@
+//! The block path: a run of plain lines read straight from the chunk, in one pass, once the
+//! reader knows its delimiter, decimal separator and column count.
+//!
+//! A plain line is `number (delimiter number)* [\r]\n` with exactly the table's columns, each
+//! number a plain decimal ([`plain_decimal`]: 1 to 15 digits, no exponent), maybe in quotes,
+//! with spaces or tabs (not a tab delimiter) allowed around the fields. That is what profilers
+//! and spreadsheets write on every line after the header, and every such line is one the
+//! per-line path reads the same way: its fast path (or, for quotes and tab delimiters, its
+//! field-by-field path) finds the same fields and reads each with the same `plain_decimal`
+//! (the same bytes, ended by the same quote, blank, delimiter or line end), the row has the
+//! table's width and every number is finite. So the row is appended here without the per-line
+//! work (finding the newline first, the BOM, comment and blank checks, splitting, the row's
+//! checks), and anything else — a doubled quote, a blank cell, a comment, an exponent, a line
+//! the chunk cuts, a line longer than [`MAX_LINE_BYTES`] (runs of blanks), the row limit —
+//! stops the block at that line's start for the per-line path to read and decide, after which
+//! the block goes on. Reading in chunks therefore never changes the result: a line is read here
+//! only when it lies whole in one chunk, and then as the per-line path would.
+//!
+//! Two readings of a line, monomorphised: strict (no blanks around a byte delimiter, no quotes:
+//! what most files are, and the cheapest to test for) and relaxed; the reader starts strict and
+//! turns relaxed for good at the first line that needs it. A file whose lines are not plain (say
+//! numbers with exponents) would pay a failed attempt on every line: after consecutive misses the
+//! block path waits 1, 3, 7 ... up to 255 lines before it tries again.
+
+use super::{DecimalState, TextReader};
+use crate::formats::fields::Delimiter;
+use crate::formats::number::plain_decimal;
+use crate::formats::MAX_LINE_BYTES;
+
+/// Rows in a batch.
+const BATCH: usize = 64;
+
+/// The block path's state.
+#[derive(Debug, Default)]
+pub(super) struct Plain {
+    /// Rows gathered column by column (one array a column), then appended with one copy a
+    /// column: cheaper than a push (a capacity check, a length store) for every number.
+    batch: Vec<[f64; BATCH]>,
+    /// A line needed the relaxed reading.
+    relaxed: bool,
+    /// Lines in a row the block path tried and left to the per-line path.
+    misses: u32,
+    /// Calls left before the block path tries again.
+    wait: u32,
+    /// Rows the block path read, for the tests to tell that it read them.
+    #[cfg(test)]
+    pub(super) rows: usize,
+}
+
+impl TextReader {
+    /// The plain lines of `chunk` from `start` (the start of a line), appended to the table;
+    /// returns where the first line not read starts.
+    pub(super) fn plain_lines(&mut self, chunk: &[u8], start: usize) -> usize {
+        // Only between records (no carry, so no open quoted field) and after the first row,
+        // which fixed the columns.
+        if !self.carry.is_empty() || self.table.columns.is_empty() {
+            return start;
+        }
+        if self.plain.wait > 0 {
+            self.plain.wait -= 1;
+            return start;
+        }
+        // Monomorphised on the decimal separator and on whitespace or a byte as the delimiter,
+        // so that neither is tested in the loop.
+        let end = match (self.delimiter, self.decimal) {
+            (Some(Delimiter::Byte(d)), DecimalState::Point) => {
+                self.block::<b'.', false>(chunk, start, d)
+            }
+            (Some(Delimiter::Byte(d)), DecimalState::Comma) => {
+                self.block::<b',', false>(chunk, start, d)
+            }
+            (Some(Delimiter::Whitespace), DecimalState::Point) => {
+                self.block::<b'.', true>(chunk, start, 0)
+            }
+            (Some(Delimiter::Whitespace), DecimalState::Comma) => {
+                self.block::<b',', true>(chunk, start, 0)
+            }
+            _ => return start,
+        };
+        if end > start {
+            self.plain.misses = 0;
+        } else if memchr::memchr(b'\n', &chunk[start..]).is_some() {
+            // A whole line left (not one the chunk cuts): back off.
+            self.plain.misses += 1;
+            self.plain.wait = (1 << (self.plain.misses - 1).min(8)) - 1;
+        }
+        end
+    }
+
+    /// Strict lines, then (for good, once one needs it) relaxed ones. With `WHITESPACE`, runs of
+    /// spaces and tabs delimit; else `delimiter`.
+    fn block<const DEC: u8, const WHITESPACE: bool>(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        delimiter: u8,
+    ) -> usize {
+        let width = self.table.columns.len();
+        if self.plain.batch.len() != width {
+            self.plain.batch = vec![[0.0; BATCH]; width];
+        }
+        let mut p = start;
+        if !self.plain.relaxed {
+            p = self.lines::<DEC, WHITESPACE, false>(chunk, p, delimiter);
+        }
+        let relaxed = self.lines::<DEC, WHITESPACE, true>(chunk, p, delimiter);
+        self.plain.relaxed |= relaxed > p;
+        relaxed
+    }
+
+    fn lines<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool>(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        delimiter: u8,
+    ) -> usize {
+        let batch = &mut self.plain.batch[..];
+        let mut rows = self.table.columns[0].len();
+        let mut p = start;
+        loop {
+            let mut n = 0;
+            while n < BATCH && rows + n < self.max_rows {
+                let Some(end) =
+                    plain_line::<DEC, WHITESPACE, RELAXED>(chunk, p, delimiter, batch, n)
+                else {
+                    break;
+                };
+                p = end;
+                n += 1;
+            }
+            for (column, rows) in self.table.columns.iter_mut().zip(batch.iter()) {
+                column.extend_from_slice(&rows[..n]);
+            }
+            rows += n;
+            self.line += n;
+            #[cfg(test)]
+            {
+                self.plain.rows += n;
+            }
+            if n < BATCH {
+                return p;
+            }
+        }
+    }
+}
+
+/// The plain line at `chunk[start..]` into row `n` of `batch` (one number a column, exactly
+/// `batch.len()`), and where the next line starts; `None` if it is not a plain line (read
+/// strictly or, with `RELAXED`, with quotes and blanks around a byte delimiter) or not whole in
+/// `chunk`.
+#[inline(always)]
+fn plain_line<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool>(
+    chunk: &[u8],
+    start: usize,
+    delimiter: u8,
+    batch: &mut [[f64; BATCH]],
+    n: usize,
+) -> Option<usize> {
+    // The blanks the per-line path skips around fields, spaces and tabs, less a tab delimiter.
+    let blanks = |mut p: usize| {
+        if WHITESPACE || RELAXED {
+            while let Some(&b) = chunk.get(p) {
+                if b != b' ' && (b != b'\t' || delimiter == b'\t') {
+                    break;
+                }
+                p += 1;
+            }
+        }
+        p
+    };
+    let mut p = blanks(start);
+    let last = batch.len() - 1;
+    for (c, column) in batch.iter_mut().enumerate() {
+        // A number, or (relaxed) a number in quotes: a spreadsheet may quote every field.
+        let quoted = RELAXED && chunk.get(p) == Some(&b'"');
+        let (v, end) = plain_decimal::<DEC>(chunk, p + usize::from(quoted))?;
+        p = end;
+        if quoted {
+            if chunk.get(p) != Some(&b'"') {
+                return None;
+            }
+            p += 1;
+        }
+        column[n] = v;
+        // Then the delimiter, which also tells that no exponent follows the number.
+        let after = blanks(p);
+        if c == last {
+            p = after;
+            break;
+        }
+        if WHITESPACE {
+            if after == p {
+                return None;
+            }
+            p = after;
+        } else if chunk.get(after) == Some(&delimiter) {
+            p = blanks(after + 1);
+        } else {
+            return None;
+        }
+    }
+    if chunk.get(p) == Some(&b'\r') {
+        p += 1;
+    }
+    // Blanks are unbounded, so a line may be longer than the per-line path takes.
+    (chunk.get(p) == Some(&b'\n') && p - start <= MAX_LINE_BYTES).then_some(p + 1)
+}
