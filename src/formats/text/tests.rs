@@ -365,7 +365,7 @@ fn chunk_boundaries_never_change_the_block_paths_result() {
             }
         };
         let width = 3;
-        let mut text = String::from("station;z1;z2\n".replace(';', delimiter));
+        let mut text = "station;z1;z2\n".replace(';', delimiter);
         let mut want = vec![Vec::new(); width];
         let mut missing_rows = Vec::new();
         let mut row = 0;
@@ -391,7 +391,7 @@ fn chunk_boundaries_never_change_the_block_paths_result() {
                 _ => {}
             }
             let mut cells = Vec::new();
-            for c in 0..width {
+            for (c, column) in want.iter_mut().enumerate() {
                 let (t, v) = plain_number(&mut rng, false);
                 let (cell, v) = match (kind, c) {
                     (1, _) => (format!("\"{}\"", spell(&t)), v),
@@ -406,7 +406,7 @@ fn chunk_boundaries_never_change_the_block_paths_result() {
                     (6, 1) => (String::new(), f64::NAN),
                     _ => (spell(&t), v),
                 };
-                want[c].push(v);
+                column.push(v);
                 cells.push(cell);
             }
             if kind == 6 {
