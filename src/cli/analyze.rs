@@ -214,6 +214,8 @@ pub(crate) fn open(path: &Path) -> Result<Box<dyn Read + '_>, CliError> {
 pub(crate) struct Analysis {
     query: QueryOptions,
     max_samples: usize,
+    /// Each report on two threads (one input), or on its caller's alone (a batch worker).
+    two_threads: bool,
 }
 
 impl Analysis {
@@ -227,7 +229,17 @@ impl Analysis {
         Ok(Self {
             query,
             max_samples: args.max_samples,
+            two_threads: true,
         })
+    }
+
+    /// The same analysis, each report on the calling thread alone: a batch runs one input per
+    /// `--jobs` worker, so `--jobs N` keeps N cores busy, not N plus the PSD threads.
+    pub(crate) fn one_thread_each(self) -> Self {
+        Self {
+            two_threads: false,
+            ..self
+        }
     }
 
     /// The report of one input, through the one request path: a JSON request when its first
@@ -240,7 +252,7 @@ impl Analysis {
         let mut chunk = vec![0u8; CHUNK];
         let first = read_some(input, &mut chunk).map_err(CliError::from_io)?;
         let starts_json = chunk[..first].iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
-        let inputs = if starts_json {
+        let mut inputs = if starts_json {
             let mut bytes = chunk[..first].to_vec();
             input.read_to_end(&mut bytes).map_err(CliError::from_io)?;
             AnalysisInputs::from_json(&bytes, query, max_samples)?
@@ -257,6 +269,7 @@ impl Analysis {
             }
             AnalysisInputs::from_upload(reader, None, query, max_samples)?
         };
+        inputs.options.two_threads = self.two_threads;
         Ok(inputs.analyze()?)
     }
 }

@@ -3,7 +3,8 @@
 //! * The inputs: every argument in order; a directory is its regular files (and links to them),
 //!   recursively, hidden (dot) files and directories skipped, in byte order of their paths (what
 //!   `find DIR -type f | LC_ALL=C sort` lists), the order the survey Job's shards take their files in.
-//! * Each input is analysed by [`Analysis::report`], the one file's path, on `--jobs` threads.
+//! * Each input is analysed by [`Analysis::report`], the one file's path, on `--jobs` threads,
+//!   each report on its worker alone (no PSD thread beside it), so that `--jobs N` is N cores.
 //! * A line is `{"source": <path>, ...the report}` (or `...the summary` with `--summary`), or
 //!   `{"source": <path>, "error": <problem>}` with the problem document `POST /v1/analyses` answers
 //!   for the same bytes ([`AppError::problem`], the one map from failure to problem). The batch goes
@@ -71,7 +72,7 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
         ));
     }
     // Every input's flags are the same: a bad flag is refused once, before any input is read.
-    let analysis = Analysis::new(args)?;
+    let analysis = Analysis::new(args)?.one_thread_each();
     let inputs = inputs(&args.files);
     let jobs = match args.jobs {
         Some(j) => j as usize,

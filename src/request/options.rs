@@ -117,6 +117,7 @@ impl AnalysisSettings {
             frequency,
             comfort: ComfortInput::resolve(self.comfort.as_ref())?,
             speed_sweep,
+            two_threads: true,
         };
         Ok((vehicle, options))
     }

@@ -40,6 +40,10 @@ pub struct AnalysisOptions {
     pub comfort: Comfort,
     /// A range of speeds for the compact `speed_sweep` table; none by default.
     pub speed_sweep: Option<SpeedRange>,
+    /// The PSD on a thread of its own beside the IRIs (the default: one report's latency). A
+    /// caller that already runs a report on every core (the batch, one input per `--jobs`
+    /// worker) sets `false`, so that a report takes one core and N jobs take N.
+    pub two_threads: bool,
 }
 
 impl Default for AnalysisOptions {
@@ -55,6 +59,7 @@ impl Default for AnalysisOptions {
             frequency: FrequencyGrid::default(),
             comfort: Comfort::default(),
             speed_sweep: None,
+            two_threads: true,
         }
     }
 }
@@ -215,11 +220,18 @@ pub fn analyze(
     let tracks = profile.tracks();
     let start = profile.start_m();
     // The PSD on one thread, the IRIs on this one: they share nothing but the profile.
-    let (iri, road_psd) = std::thread::scope(|scope| {
-        let psd = scope.spawn(|| tracks_psd(tracks, dx, &options.psd));
-        let iri = iri::profile_iri(profile, &plan);
-        (iri, psd.join().expect("the PSD thread does not panic"))
-    });
+    let (iri, road_psd) = if options.two_threads {
+        std::thread::scope(|scope| {
+            let psd = scope.spawn(|| tracks_psd(tracks, dx, &options.psd));
+            let iri = iri::profile_iri(profile, &plan);
+            (iri, psd.join().expect("the PSD thread does not panic"))
+        })
+    } else {
+        (
+            iri::profile_iri(profile, &plan),
+            tracks_psd(tracks, dx, &options.psd),
+        )
+    };
     let road_psd = road_psd?;
     let mut iri = summarise_iri(iri, plan.options.segment_length_m);
     iri.set_units(options.iri_units);
