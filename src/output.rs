@@ -52,6 +52,23 @@ impl Needs {
     pub fn refusal(self, field: &str, value: &str) -> InvalidInput {
         InvalidInput::new(field, value, format!("needs {}", self.how()))
     }
+
+    /// Refuse `field` = `value` (a table, a chart, a section) when it needs a field `options`
+    /// do not ask for.
+    ///
+    /// # Errors
+    /// [`Needs::refusal`] of `field` and `value`, naming the option to set.
+    pub fn require(
+        need: Option<Needs>,
+        options: &AnalysisOptions,
+        field: &str,
+        value: &str,
+    ) -> Result<(), InvalidInput> {
+        match need {
+            Some(need) if !need.asked(options) => Err(need.refusal(field, value)),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// The output options of `POST /v1/analyses`, from its query string.
@@ -208,27 +225,17 @@ impl Output {
         }
     }
 
-    /// The report field this answer needs that is computed only when asked, if any.
-    pub fn needs(&self) -> Option<(Needs, &'static str, &'static str)> {
-        match self {
-            Output::Table(kind) => kind.needs().map(|n| (n, "table", kind.name())),
-            Output::Json(Include::Sections(s)) if s.contains(&"speed_sweep") => {
-                Some((Needs::SpeedSweep, "include", "speed_sweep"))
-            }
-            Output::Json(_) => None,
-        }
-    }
-
     /// Refuse, before the analysis, an answer of a field the request did not ask for.
     ///
     /// # Errors
     /// An [`InvalidInput`] naming `table` (or `include`), the value and the option to set.
     pub fn check(&self, options: &AnalysisOptions) -> Result<(), InvalidInput> {
-        match self.needs() {
-            Some((needs, field, value)) if !needs.asked(options) => {
-                Err(needs.refusal(field, value))
+        match self {
+            Output::Table(kind) => Needs::require(kind.needs(), options, "table", kind.name()),
+            Output::Json(Include::Sections(s)) if s.contains(&"speed_sweep") => {
+                Needs::require(Some(Needs::SpeedSweep), options, "include", "speed_sweep")
             }
-            _ => Ok(()),
+            Output::Json(_) => Ok(()),
         }
     }
 }

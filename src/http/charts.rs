@@ -8,6 +8,7 @@ use super::docs::UploadProblems;
 use super::error::AppError;
 use super::AppState;
 use crate::charts::{self, ChartError, ChartKind};
+use crate::output::Needs;
 use crate::request::{split_query, AnalysisRequest, QueryOptions, UploadQuery};
 use crate::spectral::InvalidInput;
 use axum::extract::{Path, Request, State};
@@ -85,9 +86,7 @@ fn draw(
     name: &str,
 ) -> Result<String, AppError> {
     let inputs = upload.into_inputs(query, max_samples)?;
-    if let Some(needs) = kind.needs().filter(|n| !n.asked(&inputs.options)) {
-        return Err(needs.refusal("kind", kind.name()).into());
-    }
+    Needs::require(kind.needs(), &inputs.options, "kind", kind.name())?;
     let report = inputs.analyze()?;
     match charts::chart(kind, &report, name) {
         Ok(r) => Ok(r.svg),
