@@ -175,7 +175,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
         return super::batch::run(args, out);
     }
     let mut input = open(&args.files[0])?;
-    let report = Analysis::new(args)?.report(&mut input)?;
+    let report = Analysis::new(args, true)?.report(&mut input)?;
     let json = if args.pretty {
         serde_json::to_vec_pretty(&report)
     } else {
@@ -214,14 +214,15 @@ pub(crate) fn open(path: &Path) -> Result<Box<dyn Read + '_>, CliError> {
 pub(crate) struct Analysis {
     query: QueryOptions,
     max_samples: usize,
-    /// Each report on two threads (one input), or on its caller's alone (a batch worker).
+    /// Each report on two threads (one input), or on its caller's alone (a batch worker, so
+    /// that `--jobs N` keeps N cores busy, not N plus the PSD threads).
     two_threads: bool,
 }
 
 impl Analysis {
     /// # Errors
     /// A flag the request path refuses; a `--vehicle` file that cannot be read.
-    pub(crate) fn new(args: &AnalyzeArgs) -> Result<Self, CliError> {
+    pub(crate) fn new(args: &AnalyzeArgs, two_threads: bool) -> Result<Self, CliError> {
         let mut query = query_of(args)?.options()?;
         if let Some(v) = &args.vehicle {
             query.settings.vehicle = Some(vehicle_arg(v)?);
@@ -229,17 +230,8 @@ impl Analysis {
         Ok(Self {
             query,
             max_samples: args.max_samples,
-            two_threads: true,
+            two_threads,
         })
-    }
-
-    /// The same analysis, each report on the calling thread alone: a batch runs one input per
-    /// `--jobs` worker, so `--jobs N` keeps N cores busy, not N plus the PSD threads.
-    pub(crate) fn one_thread_each(self) -> Self {
-        Self {
-            two_threads: false,
-            ..self
-        }
     }
 
     /// The report of one input, through the one request path: a JSON request when its first

@@ -72,7 +72,7 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
         ));
     }
     // Every input's flags are the same: a bad flag is refused once, before any input is read.
-    let analysis = Analysis::new(args)?.one_thread_each();
+    let analysis = Analysis::new(args, false)?;
     let inputs = inputs(&args.files);
     let jobs = match args.jobs {
         Some(j) => j as usize,

@@ -152,12 +152,9 @@ impl AnalysisInputs {
         query: &QueryOptions,
         max_samples: usize,
     ) -> Result<Self, RequestError> {
-        let settings = AnalysisSettings::combine(body.unwrap_or_default(), query.settings.clone())?;
         let upload = table_to_upload(table, &query.table, &query.read, max_samples)?;
-        let mut inputs = Self::new(upload.profile, &settings, max_samples)?;
-        inputs.columns = Some(upload.columns);
-        inputs.warnings = upload.warnings;
-        Ok(inputs)
+        let (profile, columns) = (upload.profile, Some(upload.columns));
+        Self::read(profile, columns, upload.warnings, body, query, max_samples)
     }
 
     /// An upload (delimited text, ERD or OpenCRG, its format detected from the content) fed to
@@ -180,11 +177,25 @@ impl AnalysisInputs {
         query: &QueryOptions,
         max_samples: usize,
     ) -> Result<Self, RequestError> {
-        let settings = AnalysisSettings::combine(body.unwrap_or_default(), query.settings.clone())?;
         let upload = reader.finish()?;
-        let mut inputs = Self::new(upload.profile, &settings, max_samples)?;
-        inputs.columns = upload.columns;
-        inputs.warnings = upload.warnings;
+        let (profile, columns) = (upload.profile, upload.columns);
+        Self::read(profile, columns, upload.warnings, body, query, max_samples)
+    }
+
+    /// A profile read from an upload, with the columns and warnings of its reading, and the
+    /// options of the body (if any) and the query combined.
+    fn read(
+        profile: Profile,
+        columns: Option<ProfileColumns>,
+        warnings: Vec<String>,
+        body: Option<AnalysisSettings>,
+        query: &QueryOptions,
+        max_samples: usize,
+    ) -> Result<Self, RequestError> {
+        let settings = AnalysisSettings::combine(body.unwrap_or_default(), query.settings.clone())?;
+        let mut inputs = Self::new(profile, &settings, max_samples)?;
+        inputs.columns = columns;
+        inputs.warnings = warnings;
         Ok(inputs)
     }
 

@@ -220,17 +220,15 @@ pub fn analyze(
     let tracks = profile.tracks();
     let start = profile.start_m();
     // The PSD on one thread, the IRIs on this one: they share nothing but the profile.
+    let psd = || tracks_psd(tracks, dx, &options.psd);
+    let iri = || iri::profile_iri(profile, &plan);
     let (iri, road_psd) = if options.two_threads {
         std::thread::scope(|scope| {
-            let psd = scope.spawn(|| tracks_psd(tracks, dx, &options.psd));
-            let iri = iri::profile_iri(profile, &plan);
-            (iri, psd.join().expect("the PSD thread does not panic"))
+            let psd = scope.spawn(psd);
+            (iri(), psd.join().expect("the PSD thread does not panic"))
         })
     } else {
-        (
-            iri::profile_iri(profile, &plan),
-            tracks_psd(tracks, dx, &options.psd),
-        )
+        (iri(), psd())
     };
     let road_psd = road_psd?;
     let mut iri = summarise_iri(iri, plan.options.segment_length_m);
