@@ -4,14 +4,15 @@
 //!
 //! * [`road`] — the road: PSD with the ISO 8608 class bounds, segment IRI bars, continuous IRI.
 //! * [`ride`] — the vehicle: inertance and acceleration PSD per speed, speed-sweep lines.
+//! * [`plot`] — the renderer: panels of lines, bars, spans and labels, as SVG.
+//! * `ticks` — the renderer's axis ranges, ticks and tick labels (no drawing).
 
 pub mod plot;
 pub mod ride;
 pub mod road;
+mod ticks;
 
-pub use plot::{
-    line_chart, render, Axes, Axis, Frame, LegendAt, Mark, Panel, Rendered, Scale, Series,
-};
+pub use plot::{render, Axes, Axis, Frame, LegendAt, Mark, Panel, Rendered, Scale, Series};
 pub use ride::{acceleration_chart, inertance_chart, speed_sweep_chart};
 pub use road::{continuous_iri_chart, iri_chart, psd_chart, ContinuousIriSeries};
 
@@ -129,24 +130,7 @@ pub fn chart(kind: ChartKind, report: &Report, source: &str) -> Result<Rendered,
         ChartKind::Iri => iri_chart(report, source),
         ChartKind::Inertance => inertance_chart(report, source),
         ChartKind::Acceleration => acceleration_chart(report, source),
-        ChartKind::ContinuousIri => {
-            let Some(c) = &report.iri.continuous else {
-                return Err(ChartError::NoData(Needs::ContinuousIri.how().into()));
-            };
-            let lr = &report.iri.localized_roughness;
-            let areas: Vec<[f64; 2]> = lr.areas.iter().map(|a| [a.start_m, a.end_m]).collect();
-            continuous_iri_chart(
-                &ContinuousIriSeries {
-                    base_length_m: c.base_length_m,
-                    station_m: &c.station_m,
-                    m_per_km: &c.m_per_km,
-                    threshold_m_per_km: lr.threshold_m_per_km,
-                    areas_base_length_m: lr.base_length_m,
-                    areas: &areas,
-                },
-                source,
-            )
-        }
+        ChartKind::ContinuousIri => road::report_continuous_iri_chart(report, source),
         ChartKind::SpeedSweep => match &report.speed_sweep {
             Some(rows) => speed_sweep_chart(rows, source),
             None => Err(ChartError::NoData(Needs::SpeedSweep.how().into())),

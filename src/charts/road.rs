@@ -1,7 +1,9 @@
 //! Charts of the road: its PSD against the ISO 8608 classes, segment IRI, continuous IRI.
 
 use super::plot::{render, Axes, Axis, LegendAt, Mark, Panel, Rendered, Scale, Series};
+use super::ticks::superscript;
 use super::{colour, ChartError, EMPHASIS, REFERENCE, REFERENCE_TEXT};
+use crate::output::Needs;
 use crate::spectral::iso8608;
 use crate::spectral::psd::N0_CPM;
 use crate::spectral::{InvalidInput, Report};
@@ -223,6 +225,35 @@ pub struct ContinuousIriSeries<'a> {
     pub areas: &'a [[f64; 2]],
 }
 
+/// The continuous IRI chart of a report: [`continuous_iri_chart`] of its `iri.continuous` and
+/// `iri.localized_roughness`.
+///
+/// # Errors
+/// [`ChartError::NoData`] when the report has no continuous IRI (the request did not ask for
+/// it; the message names the option) or no value; [`ChartError::Invalid`] as
+/// [`continuous_iri_chart`].
+pub(super) fn report_continuous_iri_chart(
+    report: &Report,
+    source: &str,
+) -> Result<Rendered, ChartError> {
+    let Some(c) = &report.iri.continuous else {
+        return Err(ChartError::NoData(Needs::ContinuousIri.how().into()));
+    };
+    let lr = &report.iri.localized_roughness;
+    let areas: Vec<[f64; 2]> = lr.areas.iter().map(|a| [a.start_m, a.end_m]).collect();
+    continuous_iri_chart(
+        &ContinuousIriSeries {
+            base_length_m: c.base_length_m,
+            station_m: &c.station_m,
+            m_per_km: &c.m_per_km,
+            threshold_m_per_km: lr.threshold_m_per_km,
+            areas_base_length_m: lr.base_length_m,
+            areas: &areas,
+        },
+        source,
+    )
+}
+
 /// Continuous IRI against station, the threshold as a line and the rough areas shaded.
 ///
 /// # Errors
@@ -303,16 +334,7 @@ pub(crate) fn sci(v: f64) -> String {
     match s.split_once('e') {
         Some((m, e)) => {
             let e: i64 = e.parse().unwrap_or(0);
-            let digits: String = e
-                .to_string()
-                .chars()
-                .map(|c| match c {
-                    '-' => '⁻',
-                    d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
-                        [d as usize - '0' as usize],
-                })
-                .collect();
-            format!("{m}×10{digits}")
+            format!("{m}×10{}", superscript(e))
         }
         None => s,
     }
