@@ -276,9 +276,7 @@ pub(crate) fn parse_query(
     query: Option<&str>,
     headers: &HeaderMap,
 ) -> Result<(Output, UploadQuery), AppError> {
-    let (output, rest) = split_query(query, &["table", "include"])?;
-    let output: OutputQuery = serde_urlencoded::from_str(&output)
-        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()))?;
+    let (output, rest): (OutputQuery, _) = split_query(query, &["table", "include"])?;
     let accept = headers
         .get(header::ACCEPT)
         .map(|v| v.to_str().unwrap_or("*/*"));

@@ -105,9 +105,7 @@ fn split_name(query: Option<&str>) -> Result<(String, UploadQuery), AppError> {
     struct Name {
         name: Option<String>,
     }
-    let (name, rest) = split_query(query, &["name"])?;
-    let name: Name = serde_urlencoded::from_str(&name)
-        .map_err(|e| InvalidInput::new("query", query.unwrap_or(""), e.to_string()))?;
+    let (name, rest): (Name, _) = split_query(query, &["name"])?;
     let name = name.name.map(|n| n.chars().take(MAX_NAME_CHARS).collect());
     Ok((name.unwrap_or_else(|| "uploaded profile".into()), rest))
 }

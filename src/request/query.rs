@@ -13,6 +13,7 @@ use crate::formats::{
 use crate::spectral::iri::IriUnits;
 use crate::spectral::response::Scale;
 use crate::spectral::{DistanceUnits, InvalidInput, Units};
+use serde::de::DeserializeOwned;
 use serde::Deserialize;
 
 /// Options of an upload, from the query string (or the CLI's flags).
@@ -235,16 +236,17 @@ impl UploadQuery {
     }
 }
 
-/// A query string split in two: the parameters named in `keys` (re-encoded as a query string, for
-/// the caller's own struct, e.g. the output options or a chart's `name`) and the rest, read as an
-/// [`UploadQuery`] (so an unknown parameter is still refused).
+/// A query string split in two: the parameters named in `keys`, read as the caller's own struct
+/// `T` (e.g. the output options or a chart's `name`), and the rest, read as an [`UploadQuery`] (so
+/// an unknown parameter is still refused).
 ///
 /// # Errors
-/// A query that does not parse, naming `query` and the query string.
-pub fn split_query(
+/// A query that does not parse, or whose parts do not read as `T` or an [`UploadQuery`], naming
+/// `query` and the query string.
+pub fn split_query<T: DeserializeOwned>(
     query: Option<&str>,
     keys: &[&str],
-) -> Result<(String, UploadQuery), InvalidInput> {
+) -> Result<(T, UploadQuery), InvalidInput> {
     let text = query.unwrap_or("");
     let bad = |e: String| InvalidInput::new("query", text, e);
     let pairs: Vec<(String, String)> =
@@ -255,7 +257,8 @@ pub fn split_query(
     let encode =
         |p: &[(String, String)]| serde_urlencoded::to_string(p).map_err(|e| bad(e.to_string()));
     let rest = serde_urlencoded::from_str(&encode(&rest)?).map_err(|e| bad(e.to_string()))?;
-    Ok((encode(&taken)?, rest))
+    let taken = serde_urlencoded::from_str(&encode(&taken)?).map_err(|e| bad(e.to_string()))?;
+    Ok((taken, rest))
 }
 
 /// A comma-separated list of numbers, each refused as `name[i]`.
