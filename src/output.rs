@@ -214,7 +214,7 @@ impl Output {
                         "(none)",
                         format!(
                             "Accept: text/csv answers one table: give table= one of {}",
-                            table_names()
+                            TableKind::names()
                         ),
                     ));
                 }
@@ -238,15 +238,6 @@ impl Output {
             Output::Json(_) => Ok(()),
         }
     }
-}
-
-/// The tables' names, comma-separated.
-pub fn table_names() -> String {
-    TableKind::ALL
-        .iter()
-        .map(|k| k.name())
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 #[cfg(test)]

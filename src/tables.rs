@@ -59,13 +59,17 @@ impl TableKind {
             .into_iter()
             .find(|k| k.name() == name)
             .ok_or_else(|| {
-                let names: Vec<_> = Self::ALL.iter().map(|k| k.name()).collect();
                 InvalidInput::new(
                     "table",
                     name,
-                    format!("is not a table (tables: {})", names.join(", ")),
+                    format!("is not a table (tables: {})", Self::names()),
                 )
             })
+    }
+
+    /// The tables' names, comma-separated.
+    pub fn names() -> String {
+        Self::ALL.map(TableKind::name).join(", ")
     }
 }
 
