@@ -26,7 +26,9 @@
 //! cannot carry; it is not read. The station of the first sample is the caller's `start_m`
 //! (ERD has none), 0 by default.
 
-use super::{is_blank, parse_number, TableOptions, UploadError, MAX_COLUMNS, MAX_LINE_BYTES};
+use super::{
+    is_blank, long_line, parse_number, TableOptions, UploadError, BOM, MAX_COLUMNS, MAX_LINE_BYTES,
+};
 use crate::spectral::units::{METRES_PER_FOOT, METRES_PER_INCH};
 use crate::spectral::{InvalidInput, Profile, Units};
 
@@ -167,7 +169,7 @@ impl ErdReader {
         let text = text.strip_suffix(b"\r").unwrap_or(text);
         if self.line == 1
             && text
-                .strip_prefix(b"\xEF\xBB\xBF")
+                .strip_prefix(BOM)
                 .unwrap_or(text)
                 .iter()
                 .all(u8::is_ascii_whitespace)
@@ -182,7 +184,7 @@ impl ErdReader {
         let at = format!("line {}", self.line);
         match self.line {
             1 => {
-                let text = text.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(text);
+                let text = text.strip_prefix(BOM).unwrap_or(text);
                 if !text.trim_ascii_start().starts_with(ERD_MAGIC) {
                     return Err(InvalidInput::new(
                         at,
@@ -393,15 +395,6 @@ impl ErdReader {
         )
         .into()
     }
-}
-
-fn long_line(line: usize, text: &[u8]) -> UploadError {
-    InvalidInput::new(
-        format!("line {line}"),
-        String::from_utf8_lossy(&text[..64]),
-        format!("is longer than {MAX_LINE_BYTES} bytes"),
-    )
-    .into()
 }
 
 /// Metres per unit of a length unit's name (any case).

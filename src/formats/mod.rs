@@ -46,6 +46,18 @@ use utoipa::ToSchema;
 pub const MAX_LINE_BYTES: usize = 64 * 1024;
 /// Most columns in an upload (a station and up to 15 tracks).
 pub const MAX_COLUMNS: usize = 16;
+/// The UTF-8 byte order mark a text upload may start with (skipped).
+pub(crate) const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// A line of `text` over [`MAX_LINE_BYTES`], named by its number, with its first bytes.
+pub(crate) fn long_line(line: usize, text: &[u8]) -> UploadError {
+    InvalidInput::new(
+        format!("line {line}"),
+        String::from_utf8_lossy(&text[..text.len().min(64)]),
+        format!("is longer than {MAX_LINE_BYTES} bytes"),
+    )
+    .into()
+}
 
 /// Why an upload was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

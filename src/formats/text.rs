@@ -9,16 +9,14 @@
 use super::fields::{self, is_blank, Delimiter, Span};
 use super::number::parse_number;
 use super::{
-    Decimal, FieldDelimiter, Missing, ReadOptions, UploadError, MAX_COLUMNS, MAX_LINE_BYTES,
+    long_line, Decimal, FieldDelimiter, Missing, ReadOptions, UploadError, BOM, MAX_COLUMNS,
+    MAX_LINE_BYTES,
 };
 use crate::spectral::InvalidInput;
 
 mod detect;
 mod plain;
 mod row;
-
-/// The UTF-8 byte order mark a spreadsheet may put before the first line.
-const BOM: &[u8] = b"\xEF\xBB\xBF";
 
 /// The numeric columns of an upload, in order.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -217,7 +215,7 @@ impl TextReader {
     fn check_carry(&self) -> Result<(), UploadError> {
         if self.carry.len() > MAX_LINE_BYTES {
             let line = self.open.map_or(self.line + 1, |o| o.0);
-            return Err(too_long(line, &self.carry));
+            return Err(long_line(line, &self.carry));
         }
         Ok(())
     }
@@ -225,7 +223,7 @@ impl TextReader {
     /// One record (a line, or several when a quoted field holds newlines) starting on `line`.
     fn record(&mut self, text: &[u8], line: usize) -> Result<Status, UploadError> {
         if text.len() > MAX_LINE_BYTES {
-            return Err(too_long(line, text));
+            return Err(long_line(line, text));
         }
         let text = if line == 1 {
             text.strip_prefix(BOM).unwrap_or(text)
@@ -340,15 +338,6 @@ impl TextReader {
 
 pub(super) fn excerpt(text: &[u8]) -> String {
     String::from_utf8_lossy(&text[..text.len().min(64)]).into_owned()
-}
-
-fn too_long(line: usize, text: &[u8]) -> UploadError {
-    InvalidInput::new(
-        format!("line {line}"),
-        excerpt(text),
-        format!("is longer than {MAX_LINE_BYTES} bytes"),
-    )
-    .into()
 }
 
 fn unclosed(line: usize, text: &[u8]) -> UploadError {

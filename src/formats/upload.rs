@@ -9,7 +9,7 @@
 
 use super::erd::{ErdReader, ERD_MAGIC};
 use super::opencrg::{self, MAX_CRG_BYTES};
-use super::{table_to_upload, ReadOptions, TableOptions, TextReader, UploadError};
+use super::{table_to_upload, ReadOptions, TableOptions, TextReader, UploadError, BOM};
 use crate::spectral::report::ProfileColumns;
 use crate::spectral::{InvalidInput, Profile, ProfileError};
 
@@ -234,7 +234,6 @@ fn push_crg(buf: &mut Vec<u8>, chunk: &[u8]) -> Result<(), UploadError> {
 /// The format of an upload starting with `held`, or `None` while more bytes could change it
 /// (`at_end`: there are no more).
 pub fn detect(held: &[u8], at_end: bool) -> Option<Format> {
-    const BOM: &[u8] = b"\xEF\xBB\xBF";
     if !at_end && held.len() < BOM.len() && BOM.starts_with(held) {
         return None;
     }

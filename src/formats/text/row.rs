@@ -4,7 +4,7 @@
 use super::{excerpt, DecimalState, Status, TextReader};
 use crate::formats::fields::{self, Delimiter, End};
 use crate::formats::number::{read_cell, Cell};
-use crate::formats::{Missing, UploadError, MAX_COLUMNS};
+use crate::formats::{Missing, UploadError, MAX_COLUMNS, MAX_GAP_M};
 use crate::spectral::InvalidInput;
 
 impl TextReader {
@@ -144,7 +144,7 @@ impl TextReader {
                 return Err(InvalidInput::new(
                     format!("line {line}, column {}", c + 1),
                     if cell.is_empty() { "(blank)".into() } else { cell },
-                    "is a missing value: set missing=interpolate to fill gaps of up to 1 m linearly",
+                    format!("is a missing value: set missing=interpolate to fill gaps of up to {MAX_GAP_M} m linearly"),
                 )
                 .into());
             }
