@@ -21,13 +21,11 @@ mod common;
 
 use axum::body::{Body, Bytes};
 use axum::http::{header, Request, StatusCode};
-use axum::Router;
 use flate2::write::GzEncoder;
 use flate2::Compression;
 use http_body_util::BodyExt;
 use libfuzzer_sys::fuzz_target;
 use std::io::Write;
-use std::sync::OnceLock;
 use tower::ServiceExt;
 
 /// (path, content type)
@@ -45,26 +43,6 @@ const FORMS: [(&str, &str); 8] = [
     ("/v1/charts/iri", "application/json"),
 ];
 
-struct Fixture {
-    runtime: tokio::runtime::Runtime,
-    router: Router,
-}
-
-fn fixture() -> &'static Fixture {
-    static FIXTURE: OnceLock<Fixture> = OnceLock::new();
-    FIXTURE.get_or_init(|| Fixture {
-        runtime: tokio::runtime::Builder::new_current_thread()
-            .enable_time()
-            .build()
-            .expect("a runtime"),
-        router: ridespec::http::app(&ridespec::http::Settings {
-            body_limit_bytes: 1 << 20,
-            max_samples: 20_000,
-            ..Default::default()
-        }),
-    })
-}
-
 fn gzip(bytes: &[u8]) -> Vec<u8> {
     let mut e = GzEncoder::new(Vec::new(), Compression::fast());
     e.write_all(bytes).expect("writes to a Vec");
@@ -79,11 +57,8 @@ fn send(
     body: &[u8],
     split: u8,
 ) -> (StatusCode, String, Bytes) {
-    let f = fixture();
-    let frames: Vec<Result<Bytes, std::io::Error>> = common::chunks(body, split)
-        .into_iter()
-        .map(|c| Ok(Bytes::copy_from_slice(c)))
-        .collect();
+    let f = common::fixture();
+    let frames = common::frames(body, split);
     let mut req = Request::post(form.0).header(header::CONTENT_TYPE, form.1);
     if let Some(c) = coding {
         req = req.header(header::CONTENT_ENCODING, c);

@@ -13,12 +13,10 @@
 
 mod common;
 
-use axum::body::{Body, Bytes};
+use axum::body::Body;
 use axum::http::{header, Request};
-use axum::Router;
 use http_body_util::BodyExt;
 use libfuzzer_sys::fuzz_target;
-use std::sync::OnceLock;
 use tower::ServiceExt;
 
 const QUERIES: [&str; 8] = [
@@ -32,44 +30,17 @@ const QUERIES: [&str; 8] = [
     "?spacing_m=0.3",
 ];
 
-struct Fixture {
-    runtime: tokio::runtime::Runtime,
-    router: Router,
-}
-
-fn fixture() -> &'static Fixture {
-    static FIXTURE: OnceLock<Fixture> = OnceLock::new();
-    FIXTURE.get_or_init(|| Fixture {
-        runtime: tokio::runtime::Builder::new_current_thread()
-            .enable_time()
-            .build()
-            .expect("a runtime"),
-        router: ridespec::http::app(&ridespec::http::Settings {
-            body_limit_bytes: 1 << 20,
-            max_samples: 20_000,
-            ..Default::default()
-        }),
-    })
-}
-
-fn frames(body: &[u8], seed: u8) -> Vec<Result<Bytes, std::io::Error>> {
-    common::chunks(body, seed)
-        .into_iter()
-        .map(|c| Ok(Bytes::copy_from_slice(c)))
-        .collect()
-}
-
 fuzz_target!(|data: &[u8]| {
     let [query, split, body @ ..] = data else {
         return;
     };
-    let f = fixture();
+    let f = common::fixture();
     let query = QUERIES[(query & 7) as usize];
     let req = Request::post(format!("/v1/analyses{query}"))
         .header(header::CONTENT_TYPE, "multipart/form-data; boundary=FUZZ")
-        .body(Body::from_stream(futures_util::stream::iter(frames(
-            body, *split,
-        ))))
+        .body(Body::from_stream(futures_util::stream::iter(
+            common::frames(body, *split),
+        )))
         .expect("a request");
     let (status, bytes) = f.runtime.block_on(async {
         let res = f.router.clone().oneshot(req).await.expect("infallible");

@@ -101,15 +101,11 @@ fuzz_target!(|data: &[u8]| {
     };
     let opts = options(*opt);
     let read = read_options(*read);
-    let Ok(reader) = TextReader::with_options(MAX_SAMPLES, &read) else {
+    let Ok(mut r) = TextReader::with_options(MAX_SAMPLES, &read) else {
         return;
     };
-    drop(reader);
 
-    let whole = {
-        let mut r = TextReader::with_options(MAX_SAMPLES, &read).unwrap();
-        r.feed(text).and_then(|()| r.finish())
-    };
+    let whole = r.feed(text).and_then(|()| r.finish());
     let chunked = {
         let mut r = TextReader::with_options(MAX_SAMPLES, &read).unwrap();
         common::chunks(text, *split)

@@ -4,6 +4,8 @@ use axum::Router;
 use http_body_util::BodyExt;
 use ridespec::http::{app, Settings};
 use serde_json::Value;
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
 use tower::ServiceExt;
 
 pub const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
@@ -120,4 +122,39 @@ pub fn multipart(parts: &[(&str, Option<&str>, &[u8])]) -> (String, Vec<u8>) {
 /// A synthetic class-C profile of `n` samples at 0.1 m, as elevations (m).
 pub fn class_c(n: usize) -> Vec<f64> {
     ridespec::spectral::synthetic::iso_profile(n, 0.1, 256e-6, 2.0, 42)
+}
+
+/// Spawn `cmd` (the binary, or a prefix that runs it) with `serve --addr 127.0.0.1:0
+/// --log-format json` appended, `RUST_LOG` unset, stdin and stdout null and stderr piped; the
+/// child and the address it bound ([`bound_address`]).
+pub fn serve_json(cmd: &mut Command) -> (Child, String) {
+    let mut server = cmd
+        .args(["serve", "--addr", "127.0.0.1:0", "--log-format", "json"])
+        .env_remove("RUST_LOG")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let addr = bound_address(&mut server);
+    (server, addr)
+}
+
+/// Read the JSON log lines on the server's stderr until the "serving" one, and return its address.
+pub fn bound_address(server: &mut Child) -> String {
+    let stderr = server.stderr.take().unwrap();
+    let mut lines = BufReader::new(stderr).lines();
+    for line in lines.by_ref() {
+        let line = line.unwrap();
+        let Ok(v) = serde_json::from_str::<serde_json::Value>(&line) else {
+            continue;
+        };
+        if v["fields"]["message"] == "serving" {
+            let addr = v["fields"]["addr"].as_str().unwrap().to_string();
+            // Keep draining the log so the server never blocks on a full pipe.
+            std::thread::spawn(move || for _ in lines {});
+            return addr;
+        }
+    }
+    panic!("the server exited before serving: {:?}", server.wait());
 }

@@ -4,11 +4,12 @@
 //! drops to the container's uid. The service must start, answer analyses, and stop cleanly on
 //! SIGTERM writing nothing.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::time::Duration;
 
+use crate::helpers::serve_json;
 use ridespec::close::assert_close;
 
 /// `sh -c` script run in the new mount namespace: remount `/` read-only, prove it, then exec.
@@ -130,48 +131,17 @@ fn exchange(addr: &str, request: &[u8]) -> String {
     out
 }
 
-/// Read the JSON log lines on the server's stderr until the "serving" one, and return its address.
-fn bound_address(server: &mut Child) -> String {
-    let stderr = server.stderr.take().unwrap();
-    let mut lines = BufReader::new(stderr).lines();
-    for line in lines.by_ref() {
-        let line = line.unwrap();
-        let Ok(v) = serde_json::from_str::<serde_json::Value>(&line) else {
-            continue;
-        };
-        if v["fields"]["message"] == "serving" {
-            let addr = v["fields"]["addr"].as_str().unwrap().to_string();
-            // Keep draining the log so the server never blocks on a full pipe.
-            std::thread::spawn(move || for _ in lines {});
-            return addr;
-        }
-    }
-    panic!("the server exited before serving: {:?}", server.wait());
-}
-
 #[test]
 fn the_service_serves_and_stops_cleanly_as_non_root_on_a_read_only_root() {
     let Some(prefix) = read_only_root_or_skip("read-only root") else {
         return;
     };
     let staged = Staged::new("serve");
-    let mut server = Command::new(&prefix[0])
-        .args(&prefix[1..])
-        .args([
-            &staged.path("ridespec"),
-            "serve",
-            "--addr",
-            "127.0.0.1:0",
-            "--log-format",
-            "json",
-        ])
-        .env_remove("RUST_LOG")
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let addr = bound_address(&mut server);
+    let (mut server, addr) = serve_json(
+        Command::new(&prefix[0])
+            .args(&prefix[1..])
+            .arg(staged.path("ridespec")),
+    );
 
     let ready = exchange(
         &addr,

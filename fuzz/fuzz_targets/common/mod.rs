@@ -1,6 +1,7 @@
 //! Finiteness checks shared by the fuzz targets and `tests/properties.rs` (which includes this
 //! file with `#[path]`), so both hold the service to the same rule: every number a response
-//! carries is a finite f64. Also [`chunks`], how the targets split a body as a network would.
+//! carries is a finite f64. Also [`chunks`], how the targets split a body as a network would
+//! ([`frames`], the same as a stream's items), and the [`fixture`] the router targets share.
 //!
 //! serde_json writes a NaN or an infinity as `null`, which a client cannot tell from a field that
 //! is legitimately absent, so the check is made twice:
@@ -375,4 +376,34 @@ pub fn chunks(bytes: &[u8], seed: u8) -> Vec<&[u8]> {
         rest = b;
     }
     out
+}
+
+/// `bytes` cut as [`chunks`] cuts them, as the items of a body stream.
+pub fn frames(bytes: &[u8], seed: u8) -> Vec<Result<axum::body::Bytes, std::io::Error>> {
+    chunks(bytes, seed)
+        .into_iter()
+        .map(|c| Ok(axum::body::Bytes::copy_from_slice(c)))
+        .collect()
+}
+
+/// The real router (body limit 1 MiB, `max_samples` 20 000) and one current-thread runtime to
+/// drive it, made once.
+pub struct Fixture {
+    pub runtime: tokio::runtime::Runtime,
+    pub router: axum::Router,
+}
+
+pub fn fixture() -> &'static Fixture {
+    static FIXTURE: std::sync::OnceLock<Fixture> = std::sync::OnceLock::new();
+    FIXTURE.get_or_init(|| Fixture {
+        runtime: tokio::runtime::Builder::new_current_thread()
+            .enable_time()
+            .build()
+            .expect("a runtime"),
+        router: ridespec::http::app(&ridespec::http::Settings {
+            body_limit_bytes: 1 << 20,
+            max_samples: 20_000,
+            ..Default::default()
+        }),
+    })
 }

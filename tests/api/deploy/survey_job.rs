@@ -52,6 +52,23 @@ impl Drop for Scratch {
     }
 }
 
+/// A scratch directory `ridespec-<name>-<pid>` under the temporary directory (removed when the
+/// `Scratch` is dropped) holding `survey` (with a `subdir`), `results` and `bin`, each made;
+/// returned with their paths.
+fn scratch_dirs(name: &str) -> (Scratch, PathBuf, PathBuf, PathBuf) {
+    let scratch =
+        Scratch(std::env::temp_dir().join(format!("ridespec-{name}-{}", std::process::id())));
+    let (survey, results, bin) = (
+        scratch.0.join("survey"),
+        scratch.0.join("results"),
+        scratch.0.join("bin"),
+    );
+    for d in [&survey, &results, &bin, &survey.join("subdir")] {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    (scratch, survey, results, bin)
+}
+
 #[test]
 fn the_survey_job_puts_every_file_in_exactly_one_shard() {
     use std::os::unix::fs::PermissionsExt;
@@ -67,16 +84,7 @@ fn the_survey_job_puts_every_file_in_exactly_one_shard() {
     );
     let cores = cpu_cores(&c["resources"]["limits"]["cpu"]).ceil();
 
-    let scratch =
-        Scratch(std::env::temp_dir().join(format!("ridespec-job-{}", std::process::id())));
-    let (survey, results, bin) = (
-        scratch.0.join("survey"),
-        scratch.0.join("results"),
-        scratch.0.join("bin"),
-    );
-    for d in [&survey, &results, &bin, &survey.join("subdir")] {
-        std::fs::create_dir_all(d).unwrap();
-    }
+    let (_scratch, survey, results, bin) = scratch_dirs("job");
     std::fs::write(bin.join("ridespec"), BATCH_STAND_IN).unwrap();
     std::fs::set_permissions(bin.join("ridespec"), std::fs::Permissions::from_mode(0o755)).unwrap();
     // More files than shards, not a multiple of them, with spaces in names; a hidden file and a
@@ -101,12 +109,7 @@ fn the_survey_job_puts_every_file_in_exactly_one_shard() {
             0,
             "shard {index}"
         );
-        let out = results.join(format!("shard-{index}.ndjson"));
-        let text = std::fs::read_to_string(&out).unwrap_or_else(|e| panic!("{out:?}: {e}"));
-        let lines: Vec<Value> = text
-            .lines()
-            .map(|l| serde_json::from_str(l).unwrap())
-            .collect();
+        let lines = shard_lines(&results, index);
         let sizes = (files.len() / shards, files.len().div_ceil(shards));
         assert!(
             (sizes.0..=sizes.1).contains(&lines.len()),
@@ -159,16 +162,7 @@ fn shard_lines(results: &Path, index: usize) -> Vec<Value> {
 fn the_survey_job_runs_the_real_batch_over_every_file_once() {
     let job = &manifests()["Job"];
     let shards = job["spec"]["completions"].as_u64().unwrap() as usize;
-    let scratch =
-        Scratch(std::env::temp_dir().join(format!("ridespec-job-real-{}", std::process::id())));
-    let (survey, results, bin) = (
-        scratch.0.join("survey"),
-        scratch.0.join("results"),
-        scratch.0.join("bin"),
-    );
-    for d in [&survey, &results, &bin, &survey.join("subdir")] {
-        std::fs::create_dir_all(d).unwrap();
-    }
+    let (_scratch, survey, results, bin) = scratch_dirs("job-real");
     std::os::unix::fs::symlink(BIN, bin.join("ridespec")).unwrap();
     let example = concat!(
         env!("CARGO_MANIFEST_DIR"),

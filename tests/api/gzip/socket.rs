@@ -10,27 +10,10 @@ struct Served {
 
 impl Served {
     fn start(body_limit_bytes: usize) -> Self {
-        use std::io::{BufRead, BufReader};
-        use std::process::{Command, Stdio};
-        let mut child = Command::new(env!("CARGO_BIN_EXE_ridespec"))
-            .args(["serve", "--addr", "127.0.0.1:0", "--log-format", "json"])
-            .env("RIDESPEC_BODY_LIMIT_BYTES", body_limit_bytes.to_string())
-            .env_remove("RUST_LOG")
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-        let addr = lines
-            .by_ref()
-            .map_while(Result::ok)
-            .filter_map(|l| serde_json::from_str::<Value>(&l).ok())
-            .find(|v| v["fields"]["message"] == "serving")
-            .and_then(|v| v["fields"]["addr"].as_str().map(str::to_string))
-            .expect("the server exited before serving");
-        // Keep draining the log so the server never blocks on a full pipe.
-        std::thread::spawn(move || for _ in lines {});
+        let (child, addr) = serve_json(
+            std::process::Command::new(env!("CARGO_BIN_EXE_ridespec"))
+                .env("RIDESPEC_BODY_LIMIT_BYTES", body_limit_bytes.to_string()),
+        );
         Self { child, addr }
     }
 
@@ -76,6 +59,43 @@ impl Served {
         let status = std::str::from_utf8(&out[9..12]).unwrap().parse().unwrap();
         (status, out[split + 4..].to_vec())
     }
+
+    /// POST the gzip `bomb` to `path` as `content_type`, the peak RSS read before and after (and
+    /// shown, `what` the bomb and `against` the limit it meets): the answer must be a 413
+    /// body-too-large problem (with `detail`, where one is given), and the peak must have grown by
+    /// less than `bound`. The answer's body.
+    fn post_bomb(
+        &self,
+        what: &str,
+        against: &str,
+        (path, content_type): (&str, &str),
+        bomb: &[u8],
+        detail: Option<&str>,
+        bound: usize,
+    ) -> Vec<u8> {
+        let before = self.peak_rss();
+        let (status, answer) = self.post(path, content_type, Some("gzip"), bomb);
+        let after = self.peak_rss();
+        eprintln!(
+            "{what} ({} bytes, {BOMB_INFLATED} inflated) {against}: peak RSS {} KiB before, {} KiB after (+{} KiB)",
+            bomb.len(),
+            before >> 10,
+            after >> 10,
+            (after - before) >> 10
+        );
+        assert_eq!(status, 413, "{}", String::from_utf8_lossy(&answer));
+        let problem: Value = serde_json::from_slice(&answer).unwrap();
+        assert_eq!(problem["type"], "urn:ridespec:problem:body-too-large");
+        if let Some(detail) = detail {
+            assert_eq!(problem["detail"], detail);
+        }
+        assert!(
+            after < before + bound,
+            "peak RSS grew by {} KiB for the bomb",
+            (after - before) >> 10
+        );
+        answer
+    }
 }
 
 impl Drop for Served {
@@ -100,27 +120,15 @@ fn over_a_socket_the_bomb_is_413_and_the_servers_peak_rss_stays_bounded() {
         let (status, _) = served.post(&path, &ct, Some("gzip"), &gzip(&body));
         assert_eq!(status, 200);
     }
-    let before = served.peak_rss();
-    let (status, answer) = served.post("/v1/analyses", "application/json", Some("gzip"), &bomb);
-    let after = served.peak_rss();
-    eprintln!(
-        "gzip bomb ({} bytes, {BOMB_INFLATED} inflated) against a {LIMIT}-byte limit: peak RSS {} KiB before, {} KiB after (+{} KiB)",
-        bomb.len(),
-        before >> 10,
-        after >> 10,
-        (after - before) >> 10
-    );
-    assert_eq!(status, 413, "{}", String::from_utf8_lossy(&answer));
-    let problem: Value = serde_json::from_slice(&answer).unwrap();
-    assert_eq!(problem["type"], "urn:ridespec:problem:body-too-large");
-    assert_eq!(
-        problem["detail"],
-        format!("the body limit is {LIMIT} bytes (RIDESPEC_BODY_LIMIT_BYTES)")
-    );
-    assert!(
-        after < before + BOUND,
-        "peak RSS grew by {} KiB for the bomb",
-        (after - before) >> 10
+    let answer = served.post_bomb(
+        "gzip bomb",
+        &format!("against a {LIMIT}-byte limit"),
+        ("/v1/analyses", "application/json"),
+        &bomb,
+        Some(&format!(
+            "the body limit is {LIMIT} bytes (RIDESPEC_BODY_LIMIT_BYTES)"
+        )),
+        BOUND,
     );
     // The reference answer: the limit's worth and one byte more of zeros sent plain.
     let (status, plain) = served.post(
@@ -145,27 +153,12 @@ fn over_a_socket_an_upload_bomb_costs_no_memory_at_the_default_limit() {
         let (status, _) = served.post(&path, &ct, Some("gzip"), &gzip(&body));
         assert_eq!(status, 200);
     }
-    let before = served.peak_rss();
-    let (status, answer) = served.post(
-        "/v1/analyses?spacing_m=0.1",
-        "text/csv",
-        Some("gzip"),
+    served.post_bomb(
+        "gzip newline bomb",
+        "as text/csv against the default limit",
+        ("/v1/analyses?spacing_m=0.1", "text/csv"),
         &bomb,
-    );
-    let after = served.peak_rss();
-    eprintln!(
-        "gzip newline bomb ({} bytes, {BOMB_INFLATED} inflated) as text/csv against the default limit: peak RSS {} KiB before, {} KiB after (+{} KiB)",
-        bomb.len(),
-        before >> 10,
-        after >> 10,
-        (after - before) >> 10
-    );
-    assert_eq!(status, 413, "{}", String::from_utf8_lossy(&answer));
-    let problem: Value = serde_json::from_slice(&answer).unwrap();
-    assert_eq!(problem["type"], "urn:ridespec:problem:body-too-large");
-    assert!(
-        after < before + BOUND,
-        "peak RSS grew by {} KiB for the bomb",
-        (after - before) >> 10
+        None,
+        BOUND,
     );
 }
