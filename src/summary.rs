@@ -279,16 +279,3 @@ pub fn to_json(report: &Report, include: &Include) -> Result<Vec<u8>, serde_json
         Include::Sections(names) => serde_json::to_vec(&Sections { report, names }),
     }
 }
-
-/// `report` shaped as `include` asks, as a JSON value (its objects' keys sorted, as
-/// `serde_json::Value` keeps them; [`to_json`] writes the report's order).
-///
-/// # Errors
-/// A serialisation error (not expected: every field of the report serialises).
-pub fn shape(report: &Report, include: &Include) -> Result<serde_json::Value, serde_json::Error> {
-    match include {
-        Include::Full => serde_json::to_value(report),
-        Include::Summary => serde_json::to_value(summary(report)),
-        Include::Sections(names) => serde_json::to_value(Sections { report, names }),
-    }
-}

@@ -577,8 +577,9 @@ fn the_asked_for_tables_equal_the_json_to_the_last_bit() {
 fn summary_is_small_and_carries_the_reports_figures() {
     let report = sorel();
     let full = serde_json::to_value(&report).unwrap();
-    let s = summary::shape(&report, &summary::Include::Summary).unwrap();
-    let bytes = serde_json::to_vec(&s).unwrap().len();
+    let json = summary::to_json(&report, &summary::Include::Summary).unwrap();
+    let bytes = json.len();
+    let s: serde_json::Value = serde_json::from_slice(&json).unwrap();
     assert!(
         bytes < summary::SUMMARY_MAX_BYTES,
         "summary is {bytes} bytes"
@@ -596,7 +597,9 @@ fn summary_is_small_and_carries_the_reports_figures() {
         full["responses"][2]["vertical_acceleration_rms_m_s2"]
     );
     let parts = summary::Include::parse("iri, profile,iri").unwrap();
-    let v = summary::shape(&report, &parts).unwrap();
+    // Parsed into a `Value`, the sections' keys are sorted.
+    let v: serde_json::Value =
+        serde_json::from_slice(&summary::to_json(&report, &parts).unwrap()).unwrap();
     assert_eq!(
         v.as_object().unwrap().keys().collect::<Vec<_>>(),
         ["iri", "profile"]
