@@ -132,6 +132,24 @@ pub struct ReadOptions {
     pub tracks: Option<Vec<ColumnRef>>,
 }
 
+impl ReadOptions {
+    /// Options that contradict each other, refused before a byte is read.
+    ///
+    /// # Errors
+    /// `decimal=comma` with `delimiter=comma`, which cannot be told apart.
+    pub fn check(&self) -> Result<(), UploadError> {
+        if self.decimal == Decimal::Comma && self.delimiter == Some(FieldDelimiter::Comma) {
+            return Err(InvalidInput::new(
+                "decimal",
+                "comma",
+                "cannot be read with delimiter=comma: set delimiter=semicolon, tab or whitespace",
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
 /// A profile read from a table, with what the report says about its reading.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableProfile {

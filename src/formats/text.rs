@@ -101,16 +101,9 @@ impl TextReader {
     /// are for [`table_to_upload`](super::table_to_upload)).
     ///
     /// # Errors
-    /// `decimal=comma` with `delimiter=comma`, which cannot be told apart.
+    /// Options [`ReadOptions::check`] refuses.
     pub fn with_options(max_rows: usize, opts: &ReadOptions) -> Result<Self, UploadError> {
-        if opts.decimal == Decimal::Comma && opts.delimiter == Some(FieldDelimiter::Comma) {
-            return Err(InvalidInput::new(
-                "decimal",
-                "comma",
-                "cannot be read with delimiter=comma: set delimiter=semicolon, tab or whitespace",
-            )
-            .into());
-        }
+        opts.check()?;
         let mut r = Self::new(max_rows);
         r.decimal_option = opts.decimal;
         r.delimiter_option = opts.delimiter;

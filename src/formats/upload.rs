@@ -93,10 +93,10 @@ impl UploadReader {
     /// [`finish`](Self::finish)).
     ///
     /// # Errors
-    /// Read options that contradict each other (see [`TextReader::with_options`]), checked before
-    /// a byte is read whatever the format turns out to be.
+    /// Read options that contradict each other ([`ReadOptions::check`]), checked before a byte
+    /// is read whatever the format turns out to be.
     pub fn with_options(max_samples: usize, options: UploadOptions) -> Result<Self, UploadError> {
-        TextReader::with_options(0, &options.read)?;
+        options.read.check()?;
         Ok(Self {
             max_samples,
             options,
