@@ -8,10 +8,10 @@ mod survey_job;
 
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ridespec");
@@ -183,22 +183,6 @@ fn get(addr: &str, path: &str) -> (u16, Value) {
     let status = head[9..12].parse().unwrap();
     (status, serde_json::from_str(body).unwrap_or(Value::Null))
 }
-
-/// The address from the "serving" line of the JSON log, then keep draining stderr.
-fn bound_address(server: &mut Child) -> String {
-    let mut lines = BufReader::new(server.stderr.take().unwrap()).lines();
-    for line in lines.by_ref() {
-        let Ok(v) = serde_json::from_str::<Value>(&line.unwrap()) else {
-            continue;
-        };
-        if v["fields"]["message"] == "serving" {
-            std::thread::spawn(move || for _ in lines {});
-            return v["fields"]["addr"].as_str().unwrap().to_string();
-        }
-    }
-    panic!("the server exited before serving: {:?}", server.wait());
-}
-
 /// The drain delay of the test's server: long enough to see the drain on a busy machine.
 const DRAIN_DELAY_S: f64 = 4.0;
 
@@ -228,7 +212,7 @@ fn the_binary_with_the_deployments_environment_serves_the_probe_paths_and_drains
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let addr = bound_address(&mut server);
+    let addr = crate::helpers::bound_address(&mut server);
     let path = |probe: &str| c[probe]["httpGet"]["path"].as_str().unwrap().to_string();
     let (live, ready) = (path("livenessProbe"), path("readinessProbe"));
 
