@@ -71,17 +71,19 @@ const DELIMITERS: [Option<FieldDelimiter>; 8] = [
 
 /// Byte 2: bits 0-1 the decimal separator, 2-4 the delimiter, 5 missing values, 6-7 the columns.
 fn read_options(b: u8) -> ReadOptions {
-    let mut opts = ReadOptions::default();
-    opts.decimal = match b & 3 {
-        1 => Decimal::Point,
-        2 => Decimal::Comma,
-        _ => Decimal::Auto,
-    };
-    opts.delimiter = DELIMITERS[((b >> 2) & 7) as usize];
-    opts.missing = if b & 32 == 0 {
-        Missing::Error
-    } else {
-        Missing::Interpolate
+    let mut opts = ReadOptions {
+        decimal: match b & 3 {
+            1 => Decimal::Point,
+            2 => Decimal::Comma,
+            _ => Decimal::Auto,
+        },
+        delimiter: DELIMITERS[((b >> 2) & 7) as usize],
+        missing: if b & 32 == 0 {
+            Missing::Error
+        } else {
+            Missing::Interpolate
+        },
+        ..ReadOptions::default()
     };
     match b >> 6 {
         1 => opts.station = Some(ColumnRef::Index(2)),
