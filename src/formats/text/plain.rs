@@ -205,3 +205,6 @@ fn plain_line<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool>(
     // Blanks are unbounded, so a line may be longer than the per-line path takes.
     (chunk.get(p) == Some(&b'\n') && p - start <= MAX_LINE_BYTES).then_some(p + 1)
 }
+
+#[cfg(test)]
+mod tests;
