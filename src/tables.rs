@@ -143,18 +143,27 @@ fn track_columns(report: &Report, unit: &str) -> Vec<String> {
     }
 }
 
+/// A header row: the `base` columns, then the in/mi column when the report has it, then the
+/// tracks' columns.
+fn header<'a>(base: &[&'a str], in_per_mi: Option<&'a str>, tracks: &'a [String]) -> Vec<&'a str> {
+    base.iter()
+        .copied()
+        .chain(in_per_mi)
+        .chain(tracks.iter().map(String::as_str))
+        .collect()
+}
+
 /// The segment IRIs (the MRI with several tracks; `in_per_mi` beside it when the report has
 /// it), then each track's when there are several.
 pub fn iri_segments(report: &Report) -> String {
     let iri = &report.iri;
     let in_per_mi = iri.segments.first().is_some_and(|s| s.in_per_mi.is_some());
     let tracks = track_columns(report, "m_per_km");
-    let mut header = vec!["start_m", "end_m", "m_per_km"];
-    if in_per_mi {
-        header.push("in_per_mi");
-    }
-    header.extend(tracks.iter().map(String::as_str));
-    let mut csv = Csv::new(&header);
+    let mut csv = Csv::new(&header(
+        &["start_m", "end_m", "m_per_km"],
+        in_per_mi.then_some("in_per_mi"),
+        &tracks,
+    ));
     for (i, s) in iri.segments.iter().enumerate() {
         let each = iri
             .tracks
@@ -214,11 +223,11 @@ pub fn continuous_iri(report: &Report) -> Result<String, InvalidInput> {
         return Err(Needs::ContinuousIri.refusal("table", TableKind::ContinuousIri.name()));
     };
     let tracks = track_columns(report, "m_per_km");
-    let mut header = vec!["station_m", "m_per_km"];
-    if c.in_per_mi.is_some() {
-        header.push("in_per_mi");
-    }
-    header.extend(tracks.iter().map(String::as_str));
+    let columns = header(
+        &["station_m", "m_per_km"],
+        c.in_per_mi.is_some().then_some("in_per_mi"),
+        &tracks,
+    );
     let each: Vec<&[f64]> = report
         .iri
         .tracks
@@ -226,7 +235,7 @@ pub fn continuous_iri(report: &Report) -> Result<String, InvalidInput> {
         .filter(|_| !tracks.is_empty())
         .map(|t| t.continuous.as_ref().map_or(&[][..], |c| &c.m_per_km))
         .collect();
-    let mut csv = Csv::new(&header);
+    let mut csv = Csv::new(&columns);
     for (i, (x, v)) in c.station_m.iter().zip(&c.m_per_km).enumerate() {
         csv.row(
             [Some(*x), Some(*v)]
@@ -244,11 +253,11 @@ pub fn continuous_iri(report: &Report) -> Result<String, InvalidInput> {
 pub fn localized_roughness(report: &Report) -> String {
     let lr = &report.iri.localized_roughness;
     let in_per_mi = lr.threshold_in_per_mi.is_some();
-    let mut header = vec!["start_m", "end_m", "length_m", "max_m_per_km"];
-    if in_per_mi {
-        header.push("max_in_per_mi");
-    }
-    let mut csv = Csv::new(&header);
+    let mut csv = Csv::new(&header(
+        &["start_m", "end_m", "length_m", "max_m_per_km"],
+        in_per_mi.then_some("max_in_per_mi"),
+        &[],
+    ));
     for a in &lr.areas {
         csv.row(
             [
