@@ -1,7 +1,7 @@
 //! Shapes of the report for `include=`: the compact summary a dashboard tile shows, or a chosen
 //! list of its sections. Both are views of the one report, never a second computation.
 
-use crate::spectral::comfort::{ComfortFigures, ComfortReaction};
+use crate::spectral::comfort::ComfortReaction;
 use crate::spectral::halfcar::Mode;
 use crate::spectral::iso8608::{FreeFit, Iso8608, RoughnessClass};
 use crate::spectral::report::{ProfileSummary, Report};
@@ -72,39 +72,25 @@ pub struct SpeedColumns {
 
 impl SpeedColumns {
     fn of(responses: &[SpeedResponse]) -> Self {
-        let comfort = |f: fn(&ComfortFigures) -> f64| {
-            responses
-                .iter()
-                .map(|r| r.comfort.as_ref().map(f))
-                .collect()
-        };
-        let dlc = |front: bool| {
-            responses
-                .iter()
-                .map(|r| {
-                    r.tyre_load
-                        .map(|l| if front { l.front.dlc } else { l.rear.dlc })
-                })
-                .collect()
-        };
+        // One value per speed, in their order.
+        fn each<T>(responses: &[SpeedResponse], f: impl Fn(&SpeedResponse) -> T) -> Vec<T> {
+            responses.iter().map(f).collect()
+        }
         Self {
-            speed_kmh: responses.iter().map(|r| r.speed_kmh).collect(),
-            vertical_acceleration_rms_m_s2: responses
-                .iter()
-                .map(|r| r.vertical_acceleration_rms_m_s2)
-                .collect(),
-            pitch_acceleration_rms_rad_s2: responses
-                .iter()
-                .map(|r| r.pitch_acceleration_rms_rad_s2)
-                .collect(),
-            weighted_vertical_rms_m_s2: comfort(|c| c.weighted_vertical_rms_m_s2),
-            vibration_total_value_m_s2: comfort(|c| c.vibration_total_value_m_s2),
-            reactions: responses
-                .iter()
-                .map(|r| r.comfort.as_ref().map(|c| c.reactions.clone()))
-                .collect(),
-            dlc_front: dlc(true),
-            dlc_rear: dlc(false),
+            speed_kmh: each(responses, |r| r.speed_kmh),
+            vertical_acceleration_rms_m_s2: each(responses, |r| r.vertical_acceleration_rms_m_s2),
+            pitch_acceleration_rms_rad_s2: each(responses, |r| r.pitch_acceleration_rms_rad_s2),
+            weighted_vertical_rms_m_s2: each(responses, |r| {
+                r.comfort.as_ref().map(|c| c.weighted_vertical_rms_m_s2)
+            }),
+            vibration_total_value_m_s2: each(responses, |r| {
+                r.comfort.as_ref().map(|c| c.vibration_total_value_m_s2)
+            }),
+            reactions: each(responses, |r| {
+                r.comfort.as_ref().map(|c| c.reactions.clone())
+            }),
+            dlc_front: each(responses, |r| r.tyre_load.map(|l| l.front.dlc)),
+            dlc_rear: each(responses, |r| r.tyre_load.map(|l| l.rear.dlc)),
         }
     }
 }
