@@ -216,14 +216,8 @@ struct Answer {
 
 impl IntoResponse for Answer {
     fn into_response(self) -> Response {
-        // The same URL answers JSON or CSV by the Accept header: caches must know.
-        let vary = (header::VARY, HeaderValue::from_static("accept"));
-        match self.table {
-            None => {
-                let mut res = json_bytes(self.body);
-                res.headers_mut().insert(vary.0, vary.1);
-                res
-            }
+        let mut res = match self.table {
+            None => json_bytes(self.body),
             Some(kind) => {
                 let file = format!("attachment; filename=\"{}.csv\"", kind.name());
                 (
@@ -236,13 +230,16 @@ impl IntoResponse for Answer {
                             header::CONTENT_DISPOSITION,
                             HeaderValue::from_str(&file).expect("a table name is ASCII"),
                         ),
-                        vary,
                     ],
                     self.body,
                 )
                     .into_response()
             }
-        }
+        };
+        // The same URL answers JSON or CSV by the Accept header: caches must know.
+        res.headers_mut()
+            .insert(header::VARY, HeaderValue::from_static("accept"));
+        res
     }
 }
 
@@ -299,10 +296,7 @@ async fn read_multipart(
         }
         // Under the multipart reader: the limit (past a layer of wrapping axum does not look
         // through), a corrupt gzip stream, or else the framing.
-        match super::body::body_error(&e, limit) {
-            AppError::BadRequest(_) => AppError::BadRequest(e.body_text()),
-            other => other,
-        }
+        super::body::body_cause(&e, limit).unwrap_or_else(|| AppError::BadRequest(e.body_text()))
     };
     let mut multipart = Multipart::from_request(req, state)
         .await

@@ -62,17 +62,24 @@ pub fn check_declared_length(headers: &HeaderMap, limit: usize) -> Result<(), Ap
 /// the compressed ones), a gzip stream the decoder could not read, or the connection failing. The
 /// cause may sit under layers of wrapping (`axum::Error`, multipart), so the chain is searched.
 pub(crate) fn body_error(e: &(dyn std::error::Error + 'static), limit: usize) -> AppError {
+    body_cause(e, limit)
+        .unwrap_or_else(|| AppError::BadRequest(format!("the request body could not be read: {e}")))
+}
+
+/// The limit or the gzip stream, when either is somewhere in `e`'s chain of causes: the answer
+/// of [`body_error`] but for a failing connection, which each reader words its own way.
+pub(crate) fn body_cause(e: &(dyn std::error::Error + 'static), limit: usize) -> Option<AppError> {
     let mut cause = Some(e);
     while let Some(c) = cause {
         if c.is::<LengthLimitError>() {
-            return AppError::BodyTooLarge { limit };
+            return Some(AppError::BodyTooLarge { limit });
         }
         if let Some(inflate) = c.downcast_ref::<InflateError>() {
-            return AppError::CorruptEncoding(inflate.to_string());
+            return Some(AppError::CorruptEncoding(inflate.to_string()));
         }
         cause = c.source();
     }
-    AppError::BadRequest(format!("the request body could not be read: {e}"))
+    None
 }
 
 /// The whole body, refused past `limit` bytes without reading further.
