@@ -140,10 +140,17 @@ function customVehicle() {
     if (!Number.isFinite(v)) {
       throw { title: "Invalid input", detail: input.dataset.field + ": is not a number", field: input.dataset.field, value: text };
     }
-    const [, group, name] = input.dataset.field.match(/^vehicle\.(?:(front|rear)\.)?(.+)$/);
-    (group ? vehicle[group] : vehicle)[name] = v;
+    const [target, key] = slot(vehicle, input);
+    target[key] = v;
   }
   return vehicle;
+}
+
+// Where a parameter input's value sits in a `vehicle` object: the object (the vehicle or one of
+// its axles) and the key, from the input's field name (`vehicle.front.tyre_stiffness_n_m`).
+function slot(vehicle, input) {
+  const [, axle, key] = input.dataset.field.match(/^vehicle\.(?:(front|rear)\.)?(.+)$/);
+  return [axle ? vehicle[axle] : vehicle, key];
 }
 
 // POST the file with the form's options: as text/plain with everything in the query, or, with
@@ -204,8 +211,8 @@ function fillParams(name) {
   if (!v) return;
   basePreset = name;
   for (const input of document.querySelectorAll("#params input[data-field]")) {
-    const [, group, key] = input.dataset.field.match(/^vehicle\.(?:(front|rear)\.)?(.+)$/);
-    const value = (group ? v[group] : v)[key];
+    const [target, key] = slot(v, input);
+    const value = target[key];
     input.value = value === undefined ? "" : String(value);
     input.removeAttribute("aria-invalid");
   }
@@ -218,7 +225,7 @@ function fillParams(name) {
 let lastPreset = null;
 function vehicleChanged() {
   const custom = $("vehicle").value === CUSTOM;
-  if (custom && (basePreset === null || lastPreset !== basePreset)) fillParams(lastPreset);
+  if (custom && lastPreset !== basePreset) fillParams(lastPreset);
   if (!custom) lastPreset = $("vehicle").value;
   $("params").hidden = !custom;
 }
