@@ -22,9 +22,11 @@ fn csv(rows: usize) -> Vec<u8> {
     out.into_bytes()
 }
 
-/// Read `text` as the service reads a body: 64 KiB chunks into columns.
+/// Read `text` as the service reads a body with a `Content-Length`: its length as the size hint,
+/// then 64 KiB chunks into columns.
 fn read_chunked(text: &[u8]) -> ridespec::formats::Table {
     let mut r = TextReader::new(usize::MAX);
+    r.size_hint(text.len());
     for chunk in text.chunks(64 * 1024) {
         r.feed(chunk).unwrap();
     }

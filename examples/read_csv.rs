@@ -1,4 +1,5 @@
-//! Read a delimited-text file as the service reads a body (64 KiB chunks into `TextReader`) and
+//! Read a delimited-text file as the service reads a body (its length as the size hint, 64 KiB
+//! chunks into `TextReader`) and
 //! print the rows, a checksum of the bits and the time: the driver for profiling the reader with callgrind
 //! (`valgrind --tool=callgrind target/release/examples/read_csv FILE`), and a quick check that a
 //! change to the reader gives the same numbers.
@@ -15,6 +16,7 @@ fn main() {
     for _ in 0..repeats {
         let t = std::time::Instant::now();
         let mut r = TextReader::new(usize::MAX);
+        r.size_hint(text.len());
         for chunk in text.chunks(64 * 1024) {
             r.feed(chunk).expect("readable upload");
         }

@@ -3,16 +3,18 @@
 //! analysis.
 //!
 //! Input layout (so that a seed is a profile file with three bytes in front):
-//! * byte 0: the table options (spacing, units, start, distance units) — see `options`;
+//! * byte 0: the table options (spacing, units, start, distance units) — see `options`; bit 7:
+//!   the chunked reading is given a size hint, twice the upload's length shifted right by bits
+//!   0-1 of byte 1 (too large, exact, too small);
 //! * byte 1: the chunking: 0 = one piece, else a seed for chunk lengths 1..=byte1;
 //! * byte 2: the reading options (decimal separator, delimiter, missing values, column choice) —
 //!   see `read_options`;
 //! * the rest: the upload.
 //!
-//! Asserted: no panic; reading in chunks gives exactly what reading in one piece gives (NaN for
-//! NaN: a missing cell kept by `missing=interpolate`); a table without `missing=interpolate` holds
-//! only finite numbers; a profile has at most the limit's samples per track, however it was
-//! resampled, and only finite elevations; a report has only finite numbers.
+//! Asserted: no panic; reading in chunks, with or without a size hint, gives exactly what reading
+//! in one piece gives (NaN for NaN: a missing cell kept by `missing=interpolate`); a table without
+//! `missing=interpolate` holds only finite numbers; a profile has at most the limit's samples per
+//! track, however it was resampled, and only finite elevations; a report has only finite numbers.
 
 #![no_main]
 
@@ -110,6 +112,9 @@ fuzz_target!(|data: &[u8]| {
     let whole = r.feed(text).and_then(|()| r.finish());
     let chunked = {
         let mut r = TextReader::with_options(MAX_SAMPLES, &read).unwrap();
+        if opt & 128 != 0 {
+            r.size_hint((text.len() << 1) >> (split & 3));
+        }
         common::chunks(text, *split)
             .into_iter()
             .try_for_each(|c| r.feed(c))

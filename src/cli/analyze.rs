@@ -174,8 +174,8 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
     if args.is_batch() {
         return super::batch::run(args, out);
     }
-    let mut input = open(&args.files[0])?;
-    let report = Analysis::new(args, true)?.report(&mut input)?;
+    let (mut input, len) = open(&args.files[0])?;
+    let report = Analysis::new(args, true)?.report(&mut input, len)?;
     let json = if args.pretty {
         serde_json::to_vec_pretty(&report)
     } else {
@@ -200,12 +200,19 @@ impl AnalyzeArgs {
     }
 }
 
-/// A file, or standard input for `-`.
-pub(crate) fn open(path: &Path) -> Result<Box<dyn Read + '_>, CliError> {
+/// A file, or standard input for `-`, and its length when it is a regular file (the reader's
+/// [`UploadReader::size_hint`]).
+pub(crate) fn open(path: &Path) -> Result<(Box<dyn Read + '_>, Option<u64>), CliError> {
     Ok(if path.as_os_str() == "-" {
-        Box::new(std::io::stdin().lock())
+        (Box::new(std::io::stdin().lock()), None)
     } else {
-        Box::new(std::fs::File::open(path).map_err(CliError::from_io)?)
+        let file = std::fs::File::open(path).map_err(CliError::from_io)?;
+        let len = file
+            .metadata()
+            .ok()
+            .filter(|m| m.is_file())
+            .map(|m| m.len());
+        (Box::new(file), len)
     })
 }
 
@@ -234,12 +241,17 @@ impl Analysis {
         })
     }
 
-    /// The report of one input, through the one request path: a JSON request when its first
-    /// non-blank byte is `{`, else an upload streamed into the reader a chunk at a time.
+    /// The report of one input (`len` bytes long, when known), through the one request path: a
+    /// JSON request when its first non-blank byte is `{`, else an upload streamed into the reader
+    /// a chunk at a time.
     ///
     /// # Errors
     /// The input cannot be read; any refusal of the request path.
-    pub(crate) fn report(&self, input: &mut dyn Read) -> Result<Report, CliError> {
+    pub(crate) fn report(
+        &self,
+        input: &mut dyn Read,
+        len: Option<u64>,
+    ) -> Result<Report, CliError> {
         let (query, max_samples) = (&self.query, self.max_samples);
         let mut chunk = vec![0u8; CHUNK];
         let first = read_some(input, &mut chunk).map_err(CliError::from_io)?;
@@ -251,6 +263,9 @@ impl Analysis {
         } else {
             let mut reader = UploadReader::with_options(max_samples, query.upload_options())
                 .map_err(RequestError::from)?;
+            if let Some(len) = len.and_then(|l| usize::try_from(l).ok()) {
+                reader.size_hint(len);
+            }
             reader.feed(&chunk[..first])?;
             loop {
                 let n = read_some(input, &mut chunk).map_err(CliError::from_io)?;

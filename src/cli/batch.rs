@@ -175,7 +175,7 @@ fn line(analysis: &Analysis, input: &Input, summarise: bool) -> (Vec<u8>, bool) 
             Input::Unlisted(_, e) => {
                 return Err(AppError::BadRequest(format!("could not be listed: {e}")))
             }
-            Input::File(path) => open(path).and_then(|mut i| analysis.report(&mut i)),
+            Input::File(path) => open(path).and_then(|(mut i, len)| analysis.report(&mut i, len)),
         };
         let report = report.map_err(|e| match e {
             CliError::Request(e) => AppError::from(e),

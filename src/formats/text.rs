@@ -14,6 +14,9 @@ use super::{
 };
 use crate::spectral::InvalidInput;
 
+/// Bytes read before a [`TextReader::size_hint`] is used to estimate the rows to come.
+const ESTIMATE_AFTER_BYTES: usize = 4096;
+
 mod detect;
 mod plain;
 mod row;
@@ -68,6 +71,10 @@ pub struct TextReader {
     /// giving numbers): split once the first data line decides.
     pending_header: Option<Vec<u8>>,
     table: Table,
+    /// The bytes the whole text is expected to hold ([`size_hint`](Self::size_hint)).
+    expected_bytes: Option<usize>,
+    /// Bytes of the chunks before the one being read.
+    fed: usize,
     plain: plain::Plain,
     fields: Vec<f64>,
     spans: Vec<Span>,
@@ -90,6 +97,8 @@ impl TextReader {
             decimal: DecimalState::Point,
             pending_header: None,
             table: Table::default(),
+            expected_bytes: None,
+            fed: 0,
             plain: plain::Plain::default(),
             fields: Vec::with_capacity(MAX_COLUMNS + 1),
             spans: Vec::with_capacity(MAX_COLUMNS + 1),
@@ -111,6 +120,15 @@ impl TextReader {
         Ok(r)
     }
 
+    /// The length of the whole text in bytes, when known before it arrives (a request's
+    /// `Content-Length`, a file's size): the columns then grow once, to the rows the text will
+    /// hold as estimated from the bytes a row has taken so far, rather than doubling (a copy of
+    /// every column and fresh pages at each step). Only a hint: a wrong one costs memory or
+    /// copies, never a different result, and the room reserved stays within `max_rows`.
+    pub fn size_hint(&mut self, bytes: usize) {
+        self.expected_bytes = Some(bytes);
+    }
+
     /// Read one chunk; a line, or a quoted field, may span chunks.
     ///
     /// # Errors
@@ -126,8 +144,36 @@ impl TextReader {
             self.piece(&chunk[start..start + n])?;
             start += n + 1;
         }
+        self.fed += chunk.len();
         self.carry.extend_from_slice(&chunk[start..]);
         self.check_carry()
+    }
+
+    /// Room for `n` more rows in every column, `consumed` bytes of the text read. With a
+    /// [`size_hint`](Self::size_hint) and a sample of at least [`ESTIMATE_AFTER_BYTES`], the
+    /// rows still to come at the bytes a row has taken so far, an eighth more, and at least a
+    /// quarter of the rows held (so that a hint too small still grows the columns
+    /// geometrically); else the doubling of `Vec`. Never past `max_rows`.
+    fn make_room(&mut self, n: usize, consumed: usize) {
+        let len = self.table.columns.first().map_or(0, Vec::len);
+        let extra = match self.expected_bytes {
+            Some(total) if consumed >= ESTIMATE_AFTER_BYTES && len > 0 && total > consumed => {
+                let rows = ((total - consumed) as u128 * len as u128 / consumed as u128) as usize;
+                Some((rows + rows / 8).max(len / 4).max(n))
+            }
+            _ => None,
+        };
+        for column in &mut self.table.columns {
+            if column.capacity() - column.len() >= n {
+                continue;
+            }
+            match extra {
+                Some(extra) => {
+                    column.reserve_exact(extra.min(self.max_rows.saturating_sub(len)).max(n));
+                }
+                None => column.reserve(n),
+            }
+        }
     }
 
     /// The columns read, after the last (unterminated) line.

@@ -74,6 +74,8 @@ enum State {
 pub struct UploadReader {
     max_samples: usize,
     options: UploadOptions,
+    /// The upload's length in bytes, when known ([`size_hint`](Self::size_hint)).
+    size_hint: Option<usize>,
     state: State,
 }
 
@@ -83,6 +85,7 @@ impl UploadReader {
         Self {
             max_samples,
             options: UploadOptions::default(),
+            size_hint: None,
             state: State::Detecting(Vec::new()),
         }
     }
@@ -100,6 +103,7 @@ impl UploadReader {
         Ok(Self {
             max_samples,
             options,
+            size_hint: None,
             state: State::Detecting(Vec::new()),
         })
     }
@@ -111,6 +115,16 @@ impl UploadReader {
             State::Text(_) => Some(Format::Text),
             State::Erd(_) => Some(Format::Erd),
             State::Crg(_) => Some(Format::OpenCrg),
+        }
+    }
+
+    /// The upload's whole length in bytes, when known before it arrives (a request's
+    /// `Content-Length`, a file's size): delimited text then sizes its columns once
+    /// ([`TextReader::size_hint`]). Only a hint: it never changes what is read.
+    pub fn size_hint(&mut self, bytes: usize) {
+        self.size_hint = Some(bytes);
+        if let State::Text(r) = &mut self.state {
+            r.size_hint(bytes);
         }
     }
 
@@ -137,10 +151,13 @@ impl UploadReader {
 
     fn start(&mut self, format: Format, held: &[u8]) -> Result<(), UploadError> {
         self.state = match format {
-            Format::Text => State::Text(TextReader::with_options(
-                self.max_samples,
-                &self.options.read,
-            )?),
+            Format::Text => {
+                let mut r = TextReader::with_options(self.max_samples, &self.options.read)?;
+                if let Some(bytes) = self.size_hint {
+                    r.size_hint(bytes);
+                }
+                State::Text(r)
+            }
             Format::Erd => State::Erd(ErdReader::new(self.max_samples)),
             Format::OpenCrg => State::Crg(Vec::new()),
         };

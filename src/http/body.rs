@@ -105,6 +105,11 @@ pub async fn stream_upload(
     reader: &mut UploadReader,
 ) -> Result<(), AppError> {
     check_declared_length(headers, limit)?;
+    // The length hyper knows (a `Content-Length`, within the limit just checked; none for a body
+    // inflated from gzip): the text's columns are then sized once.
+    if let Some(len) = axum::body::HttpBody::size_hint(&body).exact() {
+        reader.size_hint(usize::try_from(len).unwrap_or(limit).min(limit));
+    }
     let mut body = Limited::new(body, limit);
     while let Some(frame) = body.frame().await {
         let frame = frame.map_err(|e| body_error(&*e, limit))?;

@@ -18,7 +18,10 @@
 //!
 //! Two readings of a line, monomorphised: strict (no blanks around a byte delimiter, no quotes:
 //! what most files are, and the cheapest to test for) and relaxed; the reader starts strict and
-//! turns relaxed for good at the first line that needs it. A file whose lines are not plain (say
+//! turns relaxed for good at the first line that needs it. Strict lines with a byte delimiter
+//! take each field's end from a mask of the delimiters and newlines ([`Fields`],
+//! `structural.rs`) rather than from the end of its number, so that the numbers of a line are
+//! read side by side rather than one after the other. A file whose lines are not plain (say
 //! numbers with exponents) would pay a failed attempt on every line: after consecutive misses the
 //! block path waits 1, 3, 7 ... up to 255 lines before it tries again.
 
@@ -26,6 +29,9 @@ use super::{DecimalState, TextReader};
 use crate::formats::fields::Delimiter;
 use crate::formats::number::plain_decimal;
 use crate::formats::MAX_LINE_BYTES;
+use structural::Structurals;
+
+mod structural;
 
 /// Rows in a batch.
 const BATCH: usize = 64;
@@ -101,34 +107,33 @@ impl TextReader {
         }
         let mut p = start;
         if !self.plain.relaxed {
-            p = self.lines::<DEC, WHITESPACE, false>(chunk, p, delimiter);
+            p = if !WHITESPACE && Fields::<DEC>::reads(delimiter) {
+                self.lines(chunk, p, Fields::<DEC>::new(chunk, p, delimiter))
+            } else {
+                self.lines(chunk, p, Scan::<DEC, WHITESPACE, false>(delimiter))
+            };
         }
-        let relaxed = self.lines::<DEC, WHITESPACE, true>(chunk, p, delimiter);
+        let relaxed = self.lines(chunk, p, Scan::<DEC, WHITESPACE, true>(delimiter));
         self.plain.relaxed |= relaxed > p;
         relaxed
     }
 
-    fn lines<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool>(
-        &mut self,
-        chunk: &[u8],
-        start: usize,
-        delimiter: u8,
-    ) -> usize {
-        let batch = &mut self.plain.batch[..];
+    /// The lines `reader` reads from `start`, in batches; where the first it does not read starts.
+    fn lines(&mut self, chunk: &[u8], start: usize, mut reader: impl ReadLine) -> usize {
         let mut rows = self.table.columns[0].len();
         let mut p = start;
         loop {
+            let batch = &mut self.plain.batch[..];
             let mut n = 0;
             while n < BATCH && rows + n < self.max_rows {
-                let Some(end) =
-                    plain_line::<DEC, WHITESPACE, RELAXED>(chunk, p, delimiter, batch, n)
-                else {
+                let Some(end) = reader.line(chunk, p, batch, n) else {
                     break;
                 };
                 p = end;
                 n += 1;
             }
-            for (column, rows) in self.table.columns.iter_mut().zip(batch.iter()) {
+            self.make_room(n, self.fed + p);
+            for (column, rows) in self.table.columns.iter_mut().zip(self.plain.batch.iter()) {
                 column.extend_from_slice(&rows[..n]);
             }
             rows += n;
@@ -141,6 +146,96 @@ impl TextReader {
                 return p;
             }
         }
+    }
+}
+
+/// A reading of one plain line.
+trait ReadLine {
+    /// The plain line at `chunk[start..]` into row `n` of `batch` (one number a column, exactly
+    /// `batch.len()`), and where the next line starts; `None` if it is not one this reading
+    /// takes, or not whole in `chunk`.
+    fn line(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        batch: &mut [[f64; BATCH]],
+        n: usize,
+    ) -> Option<usize>;
+}
+
+/// Lines read left to right, each field's end found by its number ([`plain_line`]), with the
+/// delimiter byte it holds.
+struct Scan<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool>(u8);
+
+impl<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool> ReadLine
+    for Scan<DEC, WHITESPACE, RELAXED>
+{
+    #[inline(always)]
+    fn line(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        batch: &mut [[f64; BATCH]],
+        n: usize,
+    ) -> Option<usize> {
+        plain_line::<DEC, WHITESPACE, RELAXED>(chunk, start, self.0, batch, n)
+    }
+}
+
+/// The strict reading of lines delimited by a byte: each field ends at the next delimiter or
+/// newline, found by [`Structurals`], and is one whole plain decimal; the last may end with a
+/// `\r`. The same lines as `Scan` strict, read the same way: a number holds no delimiter or
+/// newline ([`Fields::reads`]), so it ends at the next one exactly when the byte after it is that
+/// delimiter (or newline, or a `\r` before it) as `Scan` asks.
+struct Fields<'a, const DEC: u8> {
+    delimiter: u8,
+    ends: Structurals<'a>,
+}
+
+impl<'a, const DEC: u8> Fields<'a, DEC> {
+    /// Whether a field delimited by `delimiter` can be found before its number is read: no byte
+    /// of a plain decimal (digits, sign, separator), no line end, not 0 (the padding of
+    /// [`Structurals`]).
+    fn reads(delimiter: u8) -> bool {
+        !matches!(delimiter, 0 | b'\n' | b'\r' | b'0'..=b'9' | b'+' | b'-') && delimiter != DEC
+    }
+
+    fn new(chunk: &'a [u8], start: usize, delimiter: u8) -> Self {
+        Self {
+            delimiter,
+            ends: Structurals::new(chunk, start, delimiter, b'\n'),
+        }
+    }
+}
+
+impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
+    #[inline(always)]
+    fn line(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        batch: &mut [[f64; BATCH]],
+        n: usize,
+    ) -> Option<usize> {
+        let last = batch.len() - 1;
+        let mut p = start;
+        for (c, column) in batch.iter_mut().enumerate() {
+            let q = self.ends.next()?;
+            let (v, end) = plain_decimal::<DEC>(chunk, p)?;
+            column[n] = v;
+            let ended = if c < last {
+                end == q && chunk[q] == self.delimiter
+            } else {
+                chunk[q] == b'\n'
+                    && (end == q || (end + 1 == q && chunk[end] == b'\r'))
+                    && q - start <= MAX_LINE_BYTES
+            };
+            if !ended {
+                return None;
+            }
+            p = q + 1;
+        }
+        Some(p)
     }
 }
 

@@ -150,6 +150,7 @@ impl TextReader {
             }
             self.table.missing.push((row, line));
         }
+        self.make_room(1, self.fed);
         for (col, &v) in self.table.columns.iter_mut().zip(&self.fields) {
             col.push(v);
         }

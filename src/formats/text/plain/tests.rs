@@ -291,14 +291,27 @@ fn chunk_boundaries_never_change_the_block_paths_result() {
             row += 1;
         }
         let want_bits = bits(&want);
-        for size in [1, 7, 64 * 1024, text.len()] {
+        // A size hint, right or wrong, changes nothing read.
+        let len = text.len();
+        for (size, hint) in [
+            (1, None),
+            (7, Some(len)),
+            (64 * 1024, None),
+            (64 * 1024, Some(len)),
+            (64 * 1024, Some(len / 10)),
+            (64 * 1024, Some(len * 10)),
+            (len, Some(len)),
+        ] {
             let mut r = TextReader::with_options(usize::MAX, &opts).unwrap();
+            if let Some(hint) = hint {
+                r.size_hint(hint);
+            }
             for chunk in text.as_bytes().chunks(size) {
                 r.feed(chunk).unwrap();
             }
             let block_rows = r.plain.rows;
             let table = r.finish().unwrap();
-            let label = format!("delimiter {delimiter:?}, chunks of {size}");
+            let label = format!("delimiter {delimiter:?}, chunks of {size}, hint {hint:?}");
             assert!(table.header, "{label}");
             assert_eq!(bits(&table.columns), want_bits, "{label}");
             let rows: Vec<usize> = table.missing.iter().map(|m| m.0).collect();
@@ -310,4 +323,45 @@ fn chunk_boundaries_never_change_the_block_paths_result() {
             }
         }
     }
+}
+
+/// The capacities a column passes through as `text` is read in 64 KiB chunks with `hint`.
+fn capacities(text: &[u8], hint: usize, max_rows: usize) -> (Vec<usize>, usize) {
+    let mut r = TextReader::new(max_rows);
+    r.size_hint(hint);
+    let mut seen = Vec::new();
+    for chunk in text.chunks(64 * 1024) {
+        r.feed(chunk).unwrap();
+        let c = r.table.columns[0].capacity();
+        if seen.last() != Some(&c) {
+            seen.push(c);
+        }
+    }
+    (seen, r.finish().unwrap().columns[0].len())
+}
+
+/// With the text's length as the hint, the columns grow once past the first chunk, to the rows
+/// the text holds and at most an eighth more; with a hint ten times too small they still grow
+/// geometrically (a quarter at least each time: not a copy a batch); with one ten times too
+/// large, never past `max_rows`.
+#[test]
+fn a_size_hint_sizes_the_columns_once() {
+    let rows = 100_000;
+    let text = "1234.50,-0.1234\n".repeat(rows);
+    let (seen, len) = capacities(text.as_bytes(), text.len(), usize::MAX);
+    assert_eq!(len, rows);
+    let last = *seen.last().unwrap();
+    assert!(last >= rows && last <= rows + rows / 8 + 64, "{seen:?}");
+    // The first chunk (4 096 rows) grows by doubling until the estimate, then one step.
+    assert!(seen[1..].iter().all(|&c| c == last), "{seen:?}");
+
+    let (seen, len) = capacities(text.as_bytes(), text.len() / 10, usize::MAX);
+    assert_eq!(len, rows);
+    assert!(seen.windows(2).all(|w| w[1] >= w[0] + w[0] / 4), "{seen:?}");
+    assert!(seen.len() < 30, "{seen:?}");
+
+    let max_rows = rows + 10;
+    let (seen, len) = capacities(text.as_bytes(), text.len() * 10, max_rows);
+    assert_eq!(len, rows);
+    assert!(*seen.last().unwrap() <= max_rows, "{seen:?}");
 }
