@@ -6,7 +6,8 @@
 #   3. pandas.read_csv(BytesIO) with the C engine, median of REPEATS runs (bench/parse_baseline.py);
 #   4. cargo bench --bench formats 'parse/file' with RIDESPEC_BENCH_CSV pointing at the same file
 #      (the reader fed 64 KiB chunks as a request body arrives), criterion's median;
-#   5. both medians, MB/s and the ratio. Exit status 1 when ridespec is under 500 MB/s.
+#   5. both medians, MB/s and the ratio. Exit status 1 when ridespec is under 500 MB/s or under
+#      twice pandas.read_csv's (C engine) speed.
 #
 # Usage: bench/parse.sh            REPEATS=15 bench/parse.sh
 set -euo pipefail
@@ -46,5 +47,7 @@ for k, label in [("pandas_c", "pandas.read_csv (C)"), ("pandas_pyarrow", "pandas
         print(f"{label:28} {t * 1e3:8.1f} ms {mb / t:8.0f} {t / r:7.1f}x slower")
 ok = mb / r >= 500
 print(f"target >= 500 MB/s: {'met' if ok else 'MISSED'}")
-sys.exit(0 if ok else 1)
+fast = p["pandas_c"]["median_s"] / r >= 2
+print(f"target >= 2x pandas.read_csv (C): {'met' if fast else 'MISSED'}")
+sys.exit(0 if ok and fast else 1)
 PY
