@@ -172,7 +172,11 @@ impl Profile {
             .into());
         }
         for (i, &s) in stations.iter().enumerate() {
-            check_coordinate(&format!("profile.stations_m[{i}]"), s)?;
+            // The field is named only for a refusal: formatted for every station, it was 2 M
+            // strings made and dropped, nearly half of `ridespec analyze` on 2 M samples.
+            if !is_coordinate(s) {
+                check_coordinate(&format!("profile.stations_m[{i}]"), s)?;
+            }
             if i > 0 && s <= stations[i - 1] {
                 return Err(InvalidInput::new(
                     format!("profile.stations_m[{i}]"),

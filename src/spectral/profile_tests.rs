@@ -43,6 +43,19 @@ fn rejections_name_the_field() {
     )
     .unwrap_err();
     assert_eq!(e.field(), "profile.stations_m[2]");
+    // A station that is not a coordinate is named by its index, before the order is looked at.
+    for (bad, why) in [(f64::NAN, "must be a finite number"), (2e9, "must be from")] {
+        let e = Profile::from_stations(
+            &[0.0, 1.0, bad, 0.5],
+            vec![vec![0.0; 4]],
+            None,
+            Units::M,
+            usize::MAX,
+        )
+        .unwrap_err();
+        assert_eq!(e.field(), "profile.stations_m[2]");
+        assert!(e.to_string().contains(why), "{e}");
+    }
 }
 
 #[test]
