@@ -49,11 +49,17 @@ pub const MAX_COLUMNS: usize = 16;
 /// The UTF-8 byte order mark a text upload may start with (skipped).
 pub(crate) const BOM: &[u8] = b"\xEF\xBB\xBF";
 
+/// The first 64 bytes of `text`, as text: what an error quotes of a line (cut before it is
+/// decoded, so a long line is never copied whole).
+pub(crate) fn excerpt(text: &[u8]) -> String {
+    String::from_utf8_lossy(&text[..text.len().min(64)]).into_owned()
+}
+
 /// A line of `text` over [`MAX_LINE_BYTES`], named by its number, with its first bytes.
 pub(crate) fn long_line(line: usize, text: &[u8]) -> UploadError {
     InvalidInput::new(
         format!("line {line}"),
-        String::from_utf8_lossy(&text[..text.len().min(64)]),
+        excerpt(text),
         format!("is longer than {MAX_LINE_BYTES} bytes"),
     )
     .into()

@@ -9,8 +9,8 @@
 use super::fields::{self, is_blank, Delimiter, Span};
 use super::number::parse_number;
 use super::{
-    long_line, Decimal, FieldDelimiter, Missing, ReadOptions, UploadError, BOM, MAX_COLUMNS,
-    MAX_LINE_BYTES,
+    excerpt, long_line, Decimal, FieldDelimiter, Missing, ReadOptions, UploadError, BOM,
+    MAX_COLUMNS, MAX_LINE_BYTES,
 };
 use crate::spectral::InvalidInput;
 
@@ -155,22 +155,22 @@ impl TextReader {
     /// quarter of the rows held (so that a hint too small still grows the columns
     /// geometrically); else the doubling of `Vec`. Never past `max_rows`.
     fn make_room(&mut self, n: usize, consumed: usize) {
-        let len = self.table.columns.first().map_or(0, Vec::len);
-        let extra = match self.expected_bytes {
+        let columns = &mut self.table.columns;
+        if columns.iter().all(|c| c.capacity() - c.len() >= n) {
+            return;
+        }
+        let len = columns[0].len();
+        let estimate = match self.expected_bytes {
             Some(total) if consumed >= ESTIMATE_AFTER_BYTES && len > 0 && total > consumed => {
                 let rows = ((total - consumed) as u128 * len as u128 / consumed as u128) as usize;
-                Some((rows + rows / 8).max(len / 4).max(n))
+                let extra = (rows + rows / 8).max(len / 4);
+                Some(extra.min(self.max_rows.saturating_sub(len)).max(n))
             }
             _ => None,
         };
-        for column in &mut self.table.columns {
-            if column.capacity() - column.len() >= n {
-                continue;
-            }
-            match extra {
-                Some(extra) => {
-                    column.reserve_exact(extra.min(self.max_rows.saturating_sub(len)).max(n));
-                }
+        for column in columns {
+            match estimate {
+                Some(extra) => column.reserve_exact(extra),
                 None => column.reserve(n),
             }
         }
@@ -373,10 +373,6 @@ impl TextReader {
             }
         }
     }
-}
-
-pub(super) fn excerpt(text: &[u8]) -> String {
-    String::from_utf8_lossy(&text[..text.len().min(64)]).into_owned()
 }
 
 fn unclosed(line: usize, text: &[u8]) -> UploadError {

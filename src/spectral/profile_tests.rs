@@ -34,17 +34,13 @@ fn rejections_name_the_field() {
     assert_eq!(e.field, "profile.elevations[1]");
     let e = Profile::uniform(vec![vec![0.0, 1.0]], -0.25, 0.0, Units::M).unwrap_err();
     assert_eq!(e.field, "profile.spacing_m");
-    let e = Profile::from_stations(
-        &[0.0, 1.0, 1.0],
-        vec![vec![0.0; 3]],
-        None,
-        Units::M,
-        usize::MAX,
-    )
-    .unwrap_err();
-    assert_eq!(e.field(), "profile.stations_m[2]");
-    // A station that is not a coordinate is named by its index, before the order is looked at.
-    for (bad, why) in [(f64::NAN, "must be a finite number"), (2e9, "must be from")] {
+    // A station out of order, or (before the order is looked at) not a coordinate, is named by
+    // its index.
+    for (bad, why) in [
+        (1.0, "must increase strictly"),
+        (f64::NAN, "must be a finite number"),
+        (2e9, "must be from"),
+    ] {
         let e = Profile::from_stations(
             &[0.0, 1.0, bad, 0.5],
             vec![vec![0.0; 4]],

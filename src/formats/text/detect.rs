@@ -1,7 +1,8 @@
 //! How an upload is delimited and which decimal separator it uses, from its first line to read,
 //! and its header's names.
 
-use super::{excerpt, DecimalState, TextReader};
+use super::{DecimalState, TextReader};
+use crate::formats::excerpt;
 use crate::formats::fields::{self, Delimiter, End, Separators, Span};
 use crate::formats::number::{read_cell, Cell};
 use crate::formats::{Decimal, FieldDelimiter, UploadError};

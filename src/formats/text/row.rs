@@ -1,10 +1,10 @@
 //! One row: read field by field when the fast path cannot (quotes, missing cells, a header, a
 //! refusal), then checked and appended to the table.
 
-use super::{excerpt, DecimalState, Status, TextReader};
+use super::{DecimalState, Status, TextReader};
 use crate::formats::fields::{self, Delimiter, End};
 use crate::formats::number::{read_cell, Cell};
-use crate::formats::{Missing, UploadError, MAX_COLUMNS, MAX_GAP_M};
+use crate::formats::{excerpt, Missing, UploadError, MAX_COLUMNS, MAX_GAP_M};
 use crate::spectral::InvalidInput;
 
 impl TextReader {
