@@ -6,10 +6,14 @@
 //! * `iri/track_iri/{10000,100000,1000000,2000000}` — IRI of a class-C profile at 0.05 m, 100 m segments.
 //! * `welch/welch_2048/1000000` — `psd::welch` with 2048-sample segments.
 //! * `welch/road_psd/{10000,100000,1000000,2000000}` — `psd::road_psd` with the default segment.
-//! * `modes/modes/default` — `halfcar::modes` on the default vehicle.
+//! * `modes/modes/default` — `modes::modes` of the default vehicle's system.
 //! * `response/responses/{400,4000}x{1,4}` — inertance and ride response on ISO 8608 class C
 //!   (points x speeds; throughput counts frequency points times speeds).
-//! * `sweep/speed_sweep/500` — a 500-speed sweep (1 to 500 km/h) on class C, default 400-point grid.
+//! * `sweep/speed_sweep/500` — a 500-speed sweep (1 to 500 km/h) of the half-car on class C,
+//!   default 400-point grid; `sweep/truck_3_axles_class_c/500` the same for a 3-axle truck (9
+//!   DOFs, six wheels, the isotropic road's coherence between its four wheel paths);
+//!   `sweep/{half_car,truck_3_axles}_measured/500` both on a measured profile (the truck on two
+//!   tracks with their cross-spectrum), for the ratio truck / half-car.
 //! * `sweep/per_speed_response/500` — the same 500 speeds one `speed_response` each (the per-speed
 //!   path: the dynamic stiffness solved again at every speed, spectra kept), for the ratio.
 //! * `report/analyze/{10000,100000,2000000}` — the whole analysis with default options.
@@ -22,13 +26,14 @@ use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
 };
 use ridespec::spectral::comfort::Comfort;
-use ridespec::spectral::halfcar::{self, HalfCar};
 use ridespec::spectral::iri;
 use ridespec::spectral::psd::{self, PsdOptions};
 use ridespec::spectral::report::{analyze, AnalysisOptions};
 use ridespec::spectral::response::{self, FrequencyGrid, Road, Speeds};
 use ridespec::spectral::sweep::{self, SpeedRange};
 use ridespec::spectral::synthetic::iso_profile;
+use ridespec::spectral::vehicle::{modes, AxleSpec, AxleVehicle, Model, OnAxles};
+use ridespec::spectral::TwoTracks;
 use ridespec::spectral::{Profile, Units};
 use std::hint::black_box;
 use std::time::Duration;
@@ -85,10 +90,10 @@ fn bench_modes(c: &mut Criterion) {
     g.sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(2));
-    let vehicle = HalfCar::default();
+    let vehicle = Model::default();
     g.throughput(Throughput::Elements(1));
     g.bench_with_input(BenchmarkId::new("modes", "default"), &vehicle, |b, v| {
-        b.iter(|| halfcar::modes(black_box(v)).unwrap())
+        b.iter(|| modes::modes(&black_box(v).system()).unwrap())
     });
     g.finish();
 }
@@ -98,7 +103,7 @@ fn bench_response(c: &mut Criterion) {
     g.sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(2));
-    let vehicle = HalfCar::default();
+    let vehicle = Model::default();
     let road = Road::iso_class("C").unwrap();
     for points in [400, 4000] {
         for speeds in [&[80.0][..], &[25.6, 60.0, 80.0, 120.0][..]] {
@@ -124,32 +129,61 @@ fn bench_response(c: &mut Criterion) {
     g.finish();
 }
 
+/// A 3-axle rigid truck (front steer axle, two driven rear axles), for the sweep beside the
+/// half-car's.
+fn truck() -> Model {
+    let axle = |x_m, track_width_m, k_s, c_s, m_u, k_t| AxleSpec {
+        x_m,
+        track_width_m,
+        suspension_stiffness_n_m: k_s,
+        suspension_damping_n_s_m: c_s,
+        unsprung_mass_kg: m_u,
+        tyre_stiffness_n_m: k_t,
+        tyre_damping_n_s_m: 500.0,
+        anti_roll_stiffness_n_m_per_rad: 1e5,
+    };
+    let v = AxleVehicle {
+        axles: vec![
+            axle(2.8, 2.05, 3e5, 1e4, 350.0, 9e5),
+            axle(-1.6, 1.85, 5e5, 1.5e4, 500.0, 1.8e6),
+            axle(-2.95, 1.85, 4.5e5, 1.4e4, 480.0, 1.7e6),
+        ],
+        body_mass_kg: 9000.0,
+        pitch_inertia_kg_m2: 40_000.0,
+        roll_inertia_kg_m2: 6000.0,
+    };
+    Model::Axles(OnAxles::new(v, "vehicle").unwrap())
+}
+
 fn bench_sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    let vehicle = HalfCar::default();
+    let vehicle = Model::default();
     let road = Road::iso_class("C").unwrap();
     let grid = FrequencyGrid::default();
     let range = SpeedRange::new(1.0, 500.0, 1.0).unwrap();
     let speeds = range.speeds().to_vec();
     g.throughput(Throughput::Elements((speeds.len() * grid.points()) as u64));
-    g.bench_with_input(
-        BenchmarkId::new("speed_sweep", speeds.len()),
-        &range,
-        |b, range| {
-            b.iter(|| {
-                sweep::speed_sweep(
-                    &vehicle,
-                    black_box(range),
-                    &grid,
-                    &road,
-                    &Comfort::default(),
-                )
-            })
-        },
-    );
+    // The half-car and a 3-axle truck side by side, on a measured two-track profile (the truck's
+    // left and right wheels on their own tracks, with their cross-spectrum) and on the model road.
+    let samples = 20_000;
+    let left = profile(samples);
+    let right = iso_profile(samples, DX, GD_N0_C, WAVINESS, SEED + 1);
+    let measured = psd::road_psd(&left, DX, &PsdOptions::default()).unwrap();
+    let pair = TwoTracks::new(&left, &right, DX, &measured);
+    let truck = truck();
+    for (name, v, road) in [
+        ("half_car_measured", &vehicle, Road::Measured(&measured)),
+        ("truck_3_axles_measured", &truck, Road::TwoTracks(&pair)),
+        ("speed_sweep", &vehicle, road),
+        ("truck_3_axles_class_c", &truck, road),
+    ] {
+        g.bench_with_input(BenchmarkId::new(name, speeds.len()), &range, |b, range| {
+            b.iter(|| sweep::speed_sweep(v, black_box(range), &grid, &road, &Comfort::default()))
+        });
+    }
     let freqs = grid.frequencies();
     g.bench_with_input(
         BenchmarkId::new("per_speed_response", speeds.len()),
@@ -172,7 +206,7 @@ fn bench_report(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(4))
         .sampling_mode(SamplingMode::Flat);
-    let vehicle = HalfCar::default();
+    let vehicle = Model::default();
     let options = AnalysisOptions::default();
     // Up to the service's default sample limit, 20 M (1000 km at 0.05 m).
     for samples in [10_000, 100_000, 2_000_000, 20_000_000] {

@@ -2,10 +2,10 @@
 //! list of its sections. Both are views of the one report, never a second computation.
 
 use crate::spectral::comfort::ComfortReaction;
-use crate::spectral::halfcar::Mode;
 use crate::spectral::iso8608::{FreeFit, Iso8608, RoughnessClass};
 use crate::spectral::report::{ProfileSummary, Report};
 use crate::spectral::response::SpeedResponse;
+use crate::spectral::vehicle::Mode;
 use crate::spectral::InvalidInput;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -41,9 +41,9 @@ pub struct IriSummary {
 
 /// A mode without its shape.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
-pub struct ModeSummary {
+pub struct ModeSummary<'a> {
     pub index: usize,
-    pub label: &'static str,
+    pub label: &'a str,
     pub natural_frequency_hz: f64,
     pub damped_frequency_hz: f64,
     pub damping_ratio: f64,
@@ -64,9 +64,9 @@ pub struct SpeedColumns {
     pub vibration_total_value_m_s2: Vec<Option<f64>>,
     /// The Annex C reactions to a_v (`comfort.reactions`).
     pub reactions: Vec<Option<Vec<ComfortReaction>>>,
-    /// `tyre_load.front.dlc`.
+    /// `tyre_load.front.dlc` (on axles the first axle's larger).
     pub dlc_front: Vec<Option<f64>>,
-    /// `tyre_load.rear.dlc`.
+    /// `tyre_load.rear.dlc` (on axles the last axle's larger).
     pub dlc_rear: Vec<Option<f64>>,
 }
 
@@ -89,8 +89,8 @@ impl SpeedColumns {
             reactions: each(responses, |r| {
                 r.comfort.as_ref().map(|c| c.reactions.clone())
             }),
-            dlc_front: each(responses, |r| r.tyre_load.map(|l| l.front.dlc)),
-            dlc_rear: each(responses, |r| r.tyre_load.map(|l| l.rear.dlc)),
+            dlc_front: each(responses, |r| r.tyre_load.as_ref().map(|l| l.front().dlc)),
+            dlc_rear: each(responses, |r| r.tyre_load.as_ref().map(|l| l.rear().dlc)),
         }
     }
 }
@@ -102,7 +102,7 @@ pub struct Summary<'a> {
     pub profile: &'a ProfileSummary,
     pub iso8608: Option<IsoSummary<'a>>,
     pub iri: IriSummary,
-    pub modes: Vec<ModeSummary>,
+    pub modes: Vec<ModeSummary<'a>>,
     /// The listed speeds' figures, as columns.
     pub responses: SpeedColumns,
     /// How many warnings the report has.
@@ -156,10 +156,10 @@ pub fn summary(report: &Report) -> Summary<'_> {
     s
 }
 
-fn mode(m: &Mode) -> ModeSummary {
+fn mode(m: &Mode) -> ModeSummary<'_> {
     ModeSummary {
         index: m.index,
-        label: m.label,
+        label: &m.label,
         natural_frequency_hz: m.natural_frequency_hz,
         damped_frequency_hz: m.damped_frequency_hz,
         damping_ratio: m.damping_ratio,

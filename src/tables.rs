@@ -182,7 +182,9 @@ pub fn iri_segments(report: &Report) -> String {
 
 /// One row per speed and frequency: the inertances, the road input and the acceleration PSDs.
 pub fn responses(report: &Report) -> String {
-    let mut csv = Csv::new(&[
+    // A vehicle on axles adds its roll: inertance to the anti-phase input and acceleration PSD.
+    let rolls = report.responses.iter().any(|r| r.roll_inertance.is_some());
+    let mut columns = vec![
         "speed_kmh",
         "frequency_hz",
         "vertical_inertance_magnitude_m_s2_per_m",
@@ -192,21 +194,40 @@ pub fn responses(report: &Report) -> String {
         "road_input_psd_m2_hz",
         "vertical_acceleration_psd_m2_s4_hz",
         "pitch_acceleration_psd_rad2_s4_hz",
-    ]);
+    ];
+    if rolls {
+        columns.extend([
+            "roll_inertance_magnitude_rad_s2_per_m",
+            "roll_inertance_phase_deg",
+            "roll_acceleration_psd_rad2_s4_hz",
+        ]);
+    }
+    let mut csv = Csv::new(&columns);
     let at = |v: &Option<Vec<Option<f64>>>, j: usize| v.as_ref().and_then(|v| v[j]);
     for r in &report.responses {
         for (j, f) in r.frequency_hz.iter().enumerate() {
-            csv.row([
-                Some(r.speed_kmh),
-                Some(*f),
-                Some(r.vertical_inertance.magnitude[j]),
-                Some(r.vertical_inertance.phase_deg[j]),
-                Some(r.pitch_inertance.magnitude[j]),
-                Some(r.pitch_inertance.phase_deg[j]),
-                at(&r.road_input_psd_m2_hz, j),
-                at(&r.vertical_acceleration_psd, j),
-                at(&r.pitch_acceleration_psd, j),
-            ]);
+            let roll = r.roll_inertance.as_ref().map(|i| {
+                [
+                    Some(i.magnitude[j]),
+                    Some(i.phase_deg[j]),
+                    r.roll_acceleration_psd.as_ref().and_then(|p| at(p, j)),
+                ]
+            });
+            csv.row(
+                [
+                    Some(r.speed_kmh),
+                    Some(*f),
+                    Some(r.vertical_inertance.magnitude[j]),
+                    Some(r.vertical_inertance.phase_deg[j]),
+                    Some(r.pitch_inertance.magnitude[j]),
+                    Some(r.pitch_inertance.phase_deg[j]),
+                    at(&r.road_input_psd_m2_hz, j),
+                    at(&r.vertical_acceleration_psd, j),
+                    at(&r.pitch_acceleration_psd, j),
+                ]
+                .into_iter()
+                .chain(roll.into_iter().flatten()),
+            );
         }
     }
     csv.finish()
@@ -283,7 +304,7 @@ pub fn speed_sweep(report: &Report) -> Result<String, InvalidInput> {
     let Some(rows) = &report.speed_sweep else {
         return Err(Needs::SpeedSweep.refusal("table", TableKind::SpeedSweep.name()));
     };
-    let mut csv = Csv::new(&[
+    let mut columns: Vec<String> = [
         "speed_kmh",
         "vertical_acceleration_rms_m_s2",
         "pitch_acceleration_rms_rad_s2",
@@ -293,19 +314,52 @@ pub fn speed_sweep(report: &Report) -> Result<String, InvalidInput> {
         "dlc_rear",
         "contact_loss_probability_front",
         "contact_loss_probability_rear",
-    ]);
+    ]
+    .map(String::from)
+    .to_vec();
+    // A vehicle on axles adds its roll and, per wheel, the DLC, contact loss and road stress.
+    let rolls = rows
+        .iter()
+        .any(|r| r.roll_acceleration_rms_rad_s2.is_some());
+    let wheels: Vec<String> = match &report.responses_wheels() {
+        Some(names) if rolls => names.clone(),
+        _ => Vec::new(),
+    };
+    if rolls {
+        columns.push("roll_acceleration_rms_rad_s2".into());
+        for w in &wheels {
+            columns.push(format!("dlc_{w}"));
+            columns.push(format!("contact_loss_probability_{w}"));
+            columns.push(format!("road_stress_factor_{w}"));
+        }
+    }
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let mut csv = Csv::new(&names);
     for r in rows {
-        csv.row([
-            Some(r.speed_kmh),
-            r.vertical_acceleration_rms_m_s2,
-            r.pitch_acceleration_rms_rad_s2,
-            r.weighted_vertical_rms_m_s2,
-            r.vibration_total_value_m_s2,
-            r.dlc_front,
-            r.dlc_rear,
-            r.contact_loss_probability_front,
-            r.contact_loss_probability_rear,
-        ]);
+        let per_wheel = wheels.iter().flat_map(|w| {
+            let l = r.wheels.as_ref().and_then(|l| l.get(w));
+            [
+                l.map(|l| l.dlc),
+                l.map(|l| l.contact_loss_probability),
+                l.and_then(|l| l.road_stress_factor),
+            ]
+        });
+        csv.row(
+            [
+                Some(r.speed_kmh),
+                r.vertical_acceleration_rms_m_s2,
+                r.pitch_acceleration_rms_rad_s2,
+                r.weighted_vertical_rms_m_s2,
+                r.vibration_total_value_m_s2,
+                r.dlc_front,
+                r.dlc_rear,
+                r.contact_loss_probability_front,
+                r.contact_loss_probability_rear,
+            ]
+            .into_iter()
+            .chain(rolls.then(|| r.roll_acceleration_rms_rad_s2.flatten()))
+            .chain(per_wheel),
+        );
     }
     Ok(csv.finish())
 }

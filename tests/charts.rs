@@ -333,6 +333,8 @@ fn sweep() -> Vec<SweepRow> {
                 dlc_rear: Some(0.0012 * v),
                 contact_loss_probability_front: Some(0.0),
                 contact_loss_probability_rear: Some(1e-300),
+                roll_acceleration_rms_rad_s2: None,
+                wheels: None,
             }
         })
         .collect()

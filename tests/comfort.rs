@@ -58,7 +58,7 @@ struct RideCase {
 
 fn one(v: &Vehicle, speed_kmh: f64, road: &Road, seat_x_m: f64) -> SpeedResponse {
     let comfort = Comfort::new(seat_x_m).unwrap();
-    let v = HalfCar::try_from(*v).unwrap();
+    let v = ridespec::spectral::Model::from(HalfCar::try_from(*v).unwrap());
     let speeds = Speeds::new(vec![speed_kmh]).unwrap();
     response::responses(&v, &speeds, &FrequencyGrid::default(), road, &comfort).remove(0)
 }
@@ -126,9 +126,12 @@ fn ride_figures_equal_a_direct_numpy_solve_and_integration() {
         );
         let load = r.tyre_load.unwrap();
         let travel = r.suspension_travel_rms_m.unwrap();
-        for (i, (axle, d)) in [(load.front, travel.front), (load.rear, travel.rear)]
-            .into_iter()
-            .enumerate()
+        for (i, (axle, d)) in [
+            (*load.front(), travel.front()),
+            (*load.rear(), travel.rear()),
+        ]
+        .into_iter()
+        .enumerate()
         {
             check(
                 "sigma_F",
@@ -223,7 +226,7 @@ proptest! {
         scaled("a_v", c1.vibration_total_value_m_s2, c2.vibration_total_value_m_s2);
         let (l1, l2) = (once.tyre_load.unwrap(), twice.tyre_load.unwrap());
         let (t1, t2) = (once.suspension_travel_rms_m.unwrap(), twice.suspension_travel_rms_m.unwrap());
-        for (a, b, ta, tb) in [(l1.front, l2.front, t1.front, t2.front), (l1.rear, l2.rear, t1.rear, t2.rear)] {
+        for (a, b, ta, tb) in [(*l1.front(), *l2.front(), t1.front(), t2.front()), (*l1.rear(), *l2.rear(), t1.rear(), t2.rear())] {
             scaled("sigma_F", a.dynamic_force_rms_n, b.dynamic_force_rms_n);
             scaled("DLC", a.dlc, b.dlc);
             scaled("travel", ta, tb);

@@ -6,7 +6,7 @@ use ridespec::close::{assert_all_close, assert_close};
 use ridespec::spectral::iri::{
     self, profile_iri, ContinuousOptions, IriOptions, IriPlan, IriUnits, RoughnessOptions,
 };
-use ridespec::spectral::{analyze, AnalysisOptions, HalfCar, Profile, Units};
+use ridespec::spectral::{analyze, AnalysisOptions, Model, Profile, Units};
 use serde_json::Value;
 
 fn read(path: &str) -> String {
@@ -203,7 +203,7 @@ fn the_iri_of_irregular_stations_is_that_of_their_interpolant() {
     );
     let profile = Profile::from_stations(&x, vec![z], None, Units::M, usize::MAX).unwrap();
     assert!(profile.resampled());
-    let report = analyze(&profile, &HalfCar::default(), &AnalysisOptions::default()).unwrap();
+    let report = analyze(&profile, &Model::default(), &AnalysisOptions::default()).unwrap();
     let fine = fixture()["irregular"]["m_per_km"].as_f64().unwrap();
     // numpy: numpy.interp at 1 mm (converged: 0.5 mm changes it by 6e-6 relative).
     assert_close("IRI", report.iri.m_per_km, fine, 1e-3, 0.0);
@@ -225,8 +225,8 @@ fn a_uniform_profile_given_as_stations_gives_the_uniform_numbers_exactly() {
     assert!(!a.resampled());
     let opts = AnalysisOptions::default();
     let (ra, rb) = (
-        analyze(&a, &HalfCar::default(), &opts).unwrap(),
-        analyze(&b, &HalfCar::default(), &opts).unwrap(),
+        analyze(&a, &Model::default(), &opts).unwrap(),
+        analyze(&b, &Model::default(), &opts).unwrap(),
     );
     assert_eq!(ra.iri, rb.iri);
     // And the numbers the IRI had before localized roughness: numpy's (fixture) to 1e-9.
@@ -285,10 +285,10 @@ fn in_per_mi_is_every_m_per_km_times_63_36_and_absent_by_default() {
         ..AnalysisOptions::default()
     };
     let plain =
-        serde_json::to_value(analyze(&profile, &HalfCar::default(), &opts).unwrap().iri).unwrap();
+        serde_json::to_value(analyze(&profile, &Model::default(), &opts).unwrap().iri).unwrap();
     assert!(!plain.to_string().contains("in_per_mi"));
     opts.iri_units = IriUnits::InPerMi;
-    let report = analyze(&profile, &HalfCar::default(), &opts).unwrap();
+    let report = analyze(&profile, &Model::default(), &opts).unwrap();
     let v = serde_json::to_value(&report.iri).unwrap();
     let mut pairs = 0;
     walk(&v, "iri", &mut pairs);

@@ -29,8 +29,8 @@ use ridespec::request::VehicleSpec;
 use ridespec::request::{
     AnalysisInputs, AnalysisRequest, AnalysisSettings, ModesRequest, QueryOptions,
 };
-use ridespec::spectral::halfcar;
 use ridespec::spectral::synthetic::SplitMix64;
+use ridespec::spectral::vehicle::modes;
 use ridespec::spectral::{analyze, InvalidInput, Report};
 use ridespec::spectral::{Profile, ProfileError, Units};
 use serde_json::{json, Value};
@@ -608,7 +608,7 @@ proptest! {
             &serde_json::to_vec(&json!({ "vehicle": body.get("vehicle") })).unwrap(),
         ) {
             if let Ok(vehicle) = VehicleSpec::resolve(request.vehicle.as_ref()) {
-                if let Ok(modes) = halfcar::modes(&vehicle) {
+                if let Ok(modes) = modes::modes(&vehicle.system()) {
                     if let Err(e) = common::check_modes(&modes) {
                         return Err(TestCaseError::fail(format!("{vehicle:?}: {e}")));
                     }

@@ -10,6 +10,7 @@ use ridespec::spectral::iso8608;
 use ridespec::spectral::psd::{self, PsdOptions};
 use ridespec::spectral::response::{self, FrequencyGrid, Road, Scale};
 use ridespec::spectral::synthetic;
+use ridespec::spectral::vehicle::{modes, Model};
 use ridespec::spectral::{Profile, Units};
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -106,7 +107,7 @@ fn segment_iris_come_from_one_continuous_run() {
 
 #[test]
 fn barbosa_2011_reproduces_the_papers_tables_2_and_3() {
-    let modes = halfcar::modes(&HalfCar::default()).unwrap();
+    let modes = modes::modes(&HalfCar::default().system()).unwrap();
     let natural = [1.03, 1.88, 11.72, 11.86];
     let damping = [0.144, 0.261, 0.216, 0.207];
     assert_eq!(modes.len(), 4);
@@ -136,8 +137,10 @@ fn barbosa_2011_reproduces_the_papers_tables_2_and_3() {
             1e-9,
         );
         // Normalised: the largest component has magnitude 1 and phase 0.
-        let s = m.shape;
-        let mags = [s.z_body, s.pitch, s.z_front_wheel, s.z_rear_wheel];
+        let s = &m.shape;
+        let names: Vec<&str> = s.0.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["z_body", "pitch", "z_front_wheel", "z_rear_wheel"]);
+        let mags: Vec<_> = s.0.iter().map(|(_, p)| *p).collect();
         let big = mags
             .iter()
             .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
@@ -181,9 +184,10 @@ fn eigenvalues_agree_with_nalgebra_and_numpy() {
     let file: File = serde_json::from_str(&fixture("inertance.json")).unwrap();
     for case in &file.cases {
         let v = HalfCar::try_from(case.vehicle).unwrap();
-        let a = v.state_matrix();
-        let pairs = halfcar::eigenpairs(&v).unwrap();
-        let na = nalgebra::SMatrix::<f64, 8, 8>::from_fn(|i, j| a[i][j]);
+        let system = v.system();
+        let a = system.state_matrix();
+        let pairs = modes::eigenpairs(&system).unwrap();
+        let na = nalgebra::SMatrix::<f64, 8, 8>::from_fn(|i, j| a[(i, j)]);
         let mut theirs: Vec<Complex64> = na
             .complex_eigenvalues()
             .iter()
@@ -207,7 +211,7 @@ fn eigenvalues_agree_with_nalgebra_and_numpy() {
                 p.value,
                 numpy
             );
-            assert!(halfcar::relative_residual(&a, p) < 1e-10);
+            assert!(modes::relative_residual(&a, p) < 1e-10);
         }
     }
 }
@@ -330,9 +334,10 @@ fn inertance_equals_a_direct_numpy_solve_to_1e_9() {
             0.0,
         );
         for s in &c.speeds {
-            let r = response::speed_response(&vehicle, s.speed_kmh, &freqs, &Road::None);
+            let r =
+                response::speed_response(&Model::from(vehicle), s.speed_kmh, &freqs, &Road::None);
             for (j, &f) in freqs.iter().enumerate() {
-                let (iz, ith) = response::inertance(&vehicle, s.speed_kmh / 3.6, f);
+                let (iz, ith) = response::inertance(&vehicle.system(), s.speed_kmh / 3.6, f);
                 for (ours, [re, im], what) in
                     [(iz, s.vertical[j], "vertical"), (ith, s.pitch[j], "pitch")]
                 {
@@ -378,7 +383,7 @@ fn paper_vehicle_at_25_6_kmh_shows_the_fig_3_humps() {
     let v = HalfCar::default();
     let grid = FrequencyGrid::new(2.0, 10.0, 1601, Scale::Linear).unwrap();
     let f = grid.frequencies();
-    let r = response::speed_response(&v, 25.6, &f, &Road::None);
+    let r = response::speed_response(&Model::from(v), 25.6, &f, &Road::None);
     let humps = local_maxima(&f, &r.vertical_inertance.magnitude);
     // Bounce input |cos(omega T/2)| peaks at f = m/T, T = 2.4 m / 7.11 m/s = 0.3375 s: 2.96, 5.93, 8.89 Hz.
     for target in [3.0, 6.0, 9.0] {
@@ -415,9 +420,11 @@ fn equal_axle_distances_filter_bounce_by_cos_and_pitch_by_sin() {
         for j in 1..200 {
             let f = 0.2 * j as f64;
             let w = 2.0 * PI * f;
-            let (iz, ith) = response::inertance(&v, speed_kmh / 3.6, f);
-            let bounce = response::receptance(&v, w, Complex64::ONE, Complex64::ONE)[0] * -(w * w);
-            let pitch = response::receptance(&v, w, Complex64::ONE, -Complex64::ONE)[1] * -(w * w);
+            let (iz, ith) = response::inertance(&v.system(), speed_kmh / 3.6, f);
+            let bounce = response::receptance(&v.system(), w, &[Complex64::ONE, Complex64::ONE])[0]
+                * -(w * w);
+            let pitch = response::receptance(&v.system(), w, &[Complex64::ONE, -Complex64::ONE])[1]
+                * -(w * w);
             let (c, s) = ((w * t / 2.0).cos().abs(), (w * t / 2.0).sin().abs());
             // Relative to the unfiltered inertance, not to the product (which vanishes at the zeros).
             assert_close(
@@ -476,13 +483,13 @@ fn model_road_response_integrates_the_model_psd() {
     let grid = FrequencyGrid::default();
     let f = grid.frequencies();
     let road = Road::iso_class("D").unwrap();
-    let r = response::speed_response(&v, 72.0, &f, &road);
+    let r = response::speed_response(&Model::from(v), 72.0, &f, &road);
     let g0 = 1024e-6;
     let psd = r.vertical_acceleration_psd.as_ref().unwrap();
     let mut area = 0.0;
     for j in 0..f.len() {
         let su = g0 * (f[j] / 20.0 / 0.1).powi(-2) / 20.0;
-        let (iz, _) = response::inertance(&v, 20.0, f[j]);
+        let (iz, _) = response::inertance(&v.system(), 20.0, f[j]);
         let expected = iz.norm_sqr() * su;
         assert_close(
             format_args!("vertical PSD at {} Hz", f[j]),
@@ -511,7 +518,7 @@ fn measured_road_input_is_not_extrapolated() {
     let p = psd::road_psd(&z, 0.25, &PsdOptions::default()).unwrap();
     let v = HalfCar::default();
     let f = FrequencyGrid::default().frequencies();
-    let r = response::speed_response(&v, 80.0, &f, &Road::Measured(&p));
+    let r = response::speed_response(&Model::from(v), 80.0, &f, &Road::Measured(&p));
     let speed = 80.0 / 3.6;
     let [lo, hi] = r.covered_band_hz.unwrap();
     let bins = &p.spatial_frequency_cpm;

@@ -3,10 +3,10 @@
 
 use ridespec::close::assert_close;
 use ridespec::spectral::comfort::Comfort;
-use ridespec::spectral::halfcar::HalfCar;
 use ridespec::spectral::response::{self, FrequencyGrid, Road, SpeedResponse, Speeds};
 use ridespec::spectral::sweep::{self, SpeedRange, SweepRow, MAX_SWEEP_SPEEDS};
 use ridespec::spectral::synthetic;
+use ridespec::spectral::Model;
 use ridespec::spectral::{analyze, AnalysisOptions, InvalidInput, Profile, Units};
 
 fn range(from_kmh: f64, to_kmh: f64, step_kmh: f64) -> SpeedRange {
@@ -25,16 +25,24 @@ fn row_of(r: &SpeedResponse) -> SweepRow {
         pitch_acceleration_rms_rad_s2: r.pitch_acceleration_rms_rad_s2,
         weighted_vertical_rms_m_s2: r.comfort.as_ref().map(|c| c.weighted_vertical_rms_m_s2),
         vibration_total_value_m_s2: r.comfort.as_ref().map(|c| c.vibration_total_value_m_s2),
-        dlc_front: r.tyre_load.map(|l| l.front.dlc),
-        dlc_rear: r.tyre_load.map(|l| l.rear.dlc),
-        contact_loss_probability_front: r.tyre_load.map(|l| l.front.contact_loss_probability),
-        contact_loss_probability_rear: r.tyre_load.map(|l| l.rear.contact_loss_probability),
+        dlc_front: r.tyre_load.as_ref().map(|l| l.front().dlc),
+        dlc_rear: r.tyre_load.as_ref().map(|l| l.rear().dlc),
+        contact_loss_probability_front: r
+            .tyre_load
+            .as_ref()
+            .map(|l| l.front().contact_loss_probability),
+        contact_loss_probability_rear: r
+            .tyre_load
+            .as_ref()
+            .map(|l| l.rear().contact_loss_probability),
+        roll_acceleration_rms_rad_s2: None,
+        wheels: None,
     }
 }
 
 #[test]
 fn a_sweep_row_is_the_listed_speeds_figures_bit_for_bit() {
-    let v = HalfCar::default();
+    let v = Model::default();
     let grid = FrequencyGrid::default();
     let road = Road::iso_class("C").unwrap();
     let comfort = seat(0.6);
@@ -56,7 +64,7 @@ fn a_sweep_row_is_the_listed_speeds_figures_bit_for_bit() {
 fn contact_loss_probability_is_in_0_1_and_rises_with_dlc_across_a_sweep() {
     // A rough road (class F) at 1 to 500 km/h spans DLCs from small to large on both axles.
     let rows = sweep::speed_sweep(
-        &HalfCar::default(),
+        &Model::default(),
         &range(1.0, 500.0, 1.0),
         &FrequencyGrid::default(),
         &Road::iso_class("F").unwrap(),
@@ -106,7 +114,7 @@ fn profile() -> Profile {
 
 #[test]
 fn analyze_gives_a_sweep_only_when_asked_and_its_rows_match_the_listed_speeds() {
-    let (p, v) = (profile(), HalfCar::default());
+    let (p, v) = (profile(), Model::default());
     let plain = analyze(&p, &v, &AnalysisOptions::default()).unwrap();
     assert!(plain.speed_sweep.is_none());
     let json = serde_json::to_value(&plain).unwrap();

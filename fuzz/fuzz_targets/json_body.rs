@@ -1,7 +1,7 @@
 //! Arbitrary bytes as the JSON body of each POST resource, through the same calls the handlers make:
 //! * `POST /v1/analyses`: `AnalysisInputs::from_json`, the request path of the handler and the
 //!   CLI, then `analyze`;
-//! * `ModesRequest` (`POST /v1/vehicle/modes`): the vehicle resolved, `halfcar::modes`;
+//! * `ModesRequest` (`POST /v1/vehicle/modes`): the vehicle resolved, `modes::modes`;
 //! * `ResponseRequest` (`POST /v1/vehicle/response`): vehicle and road resolved, `response::responses`.
 //!
 //! Asserted: no panic; a profile has at most the limit's samples per track, however it was
@@ -16,7 +16,7 @@ use libfuzzer_sys::fuzz_target;
 use ridespec::request::{
     parse_json, AnalysisInputs, ModesRequest, QueryOptions, ResponseRequest, VehicleSpec,
 };
-use ridespec::spectral::halfcar;
+use ridespec::spectral::vehicle::modes;
 use ridespec::spectral::response;
 
 /// The fuzz service's sample limit, as the handler's `max_samples`.
@@ -46,7 +46,7 @@ fn modes(data: &[u8]) {
     let Ok(vehicle) = VehicleSpec::resolve(request.vehicle.as_ref()) else {
         return;
     };
-    if let Ok(modes) = halfcar::modes(&vehicle) {
+    if let Ok(modes) = modes::modes(&vehicle.system()) {
         if let Err(e) = common::check_modes(&modes) {
             panic!("non-finite modes for {vehicle:?}: {e}");
         }

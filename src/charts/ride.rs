@@ -52,6 +52,9 @@ pub fn inertance_chart(report: &Report, source: &str) -> Result<Rendered, ChartE
     let pitch = per_speed(report, speed_name, |r| {
         Some(r.pitch_inertance.magnitude.clone())
     });
+    let roll = per_speed(report, speed_name, |r| {
+        r.roll_inertance.as_ref().map(|i| i.magnitude.clone())
+    });
     let panel = |caption: &str, unit: &str, series| Panel {
         axes: Axes {
             caption: caption.into(),
@@ -61,11 +64,21 @@ pub fn inertance_chart(report: &Report, source: &str) -> Result<Rendered, ChartE
         },
         series,
     };
+    if roll.is_empty() {
+        return render(
+            &format!("Half-car inertance per speed — {source}"),
+            &[
+                panel("Body bounce", "|I_z| ((m/s²)/m)", vertical),
+                panel("Body pitch", "|I_θ| ((rad/s²)/m)", pitch),
+            ],
+        );
+    }
     render(
-        &format!("Half-car inertance per speed — {source}"),
+        &format!("Vehicle inertance per speed — {source}"),
         &[
-            panel("Body bounce", "|I_z| ((m/s²)/m)", vertical),
-            panel("Body pitch", "|I_θ| ((rad/s²)/m)", pitch),
+            panel("Body heave (in-phase input)", "|I_z| ((m/s²)/m)", vertical),
+            panel("Body pitch (in-phase input)", "|I_θ| ((rad/s²)/m)", pitch),
+            panel("Body roll (anti-phase input)", "|I_φ| ((rad/s²)/m)", roll),
         ],
     )
 }
@@ -97,6 +110,11 @@ pub fn acceleration_chart(report: &Report, source: &str) -> Result<Rendered, Cha
         with_rms(|r| r.pitch_acceleration_rms_rad_s2, "rad/s²"),
         |r| gaps(&r.pitch_acceleration_psd),
     );
+    let roll = per_speed(
+        report,
+        with_rms(|r| r.roll_acceleration_rms_rad_s2.flatten(), "rad/s²"),
+        |r| r.roll_acceleration_psd.as_ref().and_then(gaps),
+    );
     if vertical.is_empty() {
         return Err(ChartError::NoData(
             "no speed has a road input, so no acceleration PSD".into(),
@@ -111,17 +129,26 @@ pub fn acceleration_chart(report: &Report, source: &str) -> Result<Rendered, Cha
         },
         series,
     };
+    let mut panels = vec![
+        panel(
+            "Vertical (bounce)",
+            "PSD ((m/s²)²/Hz)",
+            LegendAt::LowerLeft,
+            vertical,
+        ),
+        panel("Pitch", "PSD ((rad/s²)²/Hz)", LegendAt::UpperLeft, pitch),
+    ];
+    if !roll.is_empty() {
+        panels.push(panel(
+            "Roll",
+            "PSD ((rad/s²)²/Hz)",
+            LegendAt::UpperLeft,
+            roll,
+        ));
+    }
     render(
         &format!("Body acceleration PSD per speed — {source}"),
-        &[
-            panel(
-                "Vertical (bounce)",
-                "PSD ((m/s²)²/Hz)",
-                LegendAt::LowerLeft,
-                vertical,
-            ),
-            panel("Pitch", "PSD ((rad/s²)²/Hz)", LegendAt::UpperLeft, pitch),
-        ],
+        &panels,
     )
 }
 
@@ -170,10 +197,32 @@ pub fn speed_sweep_chart(sweep: &[SweepRow], source: &str) -> Result<Rendered, C
             y: Axis::new("DLC (–)", Scale::Linear),
             legend: LegendAt::LowerRight,
         },
-        series: vec![
-            line(2, "Front axle", |p| p.dlc_front),
-            line(3, "Rear axle", |p| p.dlc_rear),
-        ],
+        series: match sweep.iter().find_map(|r| r.wheels.as_ref()) {
+            // A vehicle on axles: one line per wheel.
+            Some(wheels) => wheels
+                .0
+                .iter()
+                .enumerate()
+                .map(|(i, (name, _))| Series {
+                    name: Some(name.replace('_', " ")),
+                    colour: colour(2 + i),
+                    mark: Mark::Line {
+                        points: sweep
+                            .iter()
+                            .map(|p| {
+                                let dlc = p.wheels.as_ref().and_then(|w| w.get(name));
+                                (p.speed_kmh, dlc.map_or(f64::NAN, |l| l.dlc))
+                            })
+                            .collect(),
+                        width: 2,
+                    },
+                })
+                .collect(),
+            None => vec![
+                line(2, "Front axle", |p| p.dlc_front),
+                line(3, "Rear axle", |p| p.dlc_rear),
+            ],
+        },
     };
     render(&format!("Speed sweep — {source}"), &[comfort, dlc])
 }

@@ -100,6 +100,12 @@ pub struct AnalyzeArgs {
     /// station's).
     #[arg(long)]
     pub tracks: Option<String>,
+    /// The left wheel path's column (a vehicle on axles), with --right; instead of --tracks.
+    #[arg(long)]
+    pub left: Option<String>,
+    /// The right wheel path's column, with --left.
+    #[arg(long)]
+    pub right: Option<String>,
     /// Decimal separator: auto, point or comma.
     #[arg(long)]
     pub decimal: Option<String>,
@@ -119,6 +125,9 @@ pub struct AnalyzeArgs {
     /// Seat point of the comfort figures ahead of the CG (m; negative is behind).
     #[arg(long, allow_hyphen_values = true)]
     pub seat_x_m: Option<f64>,
+    /// Seat point of the comfort figures left of the CG (m; negative is right).
+    #[arg(long, allow_hyphen_values = true)]
+    pub seat_y_m: Option<f64>,
     /// A vehicle preset name or a JSON file of vehicle parameters.
     #[arg(long)]
     pub vehicle: Option<String>,
@@ -322,9 +331,12 @@ fn query_of(args: &AnalyzeArgs) -> Result<UploadQuery, InvalidInput> {
             .transpose()?,
         station: args.station.clone(),
         tracks: args.tracks.clone(),
+        left: args.left.clone(),
+        right: args.right.clone(),
         speeds_kmh: args.speeds_kmh.clone(),
         speeds: args.speeds.clone(),
         seat_x_m: args.seat_x_m,
+        seat_y_m: args.seat_y_m,
         iri_segment_m: args.iri_segment_m,
         iri_continuous_m: args.iri_continuous_m,
         roughness_base_m: args.roughness_base_m,

@@ -1,14 +1,14 @@
-//! `/v1/vehicle/*`: the half-car alone — presets, modal table, inertance and ride response.
+//! `/v1/vehicle/*`: the vehicle alone — presets, modal table, inertance and ride response.
 
 use super::body::JsonBody;
 use super::docs::{GetProblems, JsonProblems};
 use super::error::AppError;
 use super::{json_bytes, AppState};
 use crate::request::{ModesRequest, ResponseInputs, ResponseRequest, VehicleSpec};
-use crate::spectral::halfcar::{self, Mode, Preset, Vehicle};
 use crate::spectral::response::{self, SpeedResponse, Speeds};
 use crate::spectral::ride::FrequencyModel;
 use crate::spectral::sweep::{self, SweepRow};
+use crate::spectral::vehicle::{self, modes::modes as modal_table, Mode, Parameters, Preset};
 use axum::extract::State;
 use axum::response::Response;
 use axum::Json;
@@ -18,14 +18,14 @@ use utoipa::ToSchema;
 /// The vehicle as resolved and its modes.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct ModesResponse {
-    pub vehicle: Vehicle,
+    pub vehicle: Parameters,
     pub modes: Vec<Mode>,
 }
 
 /// The vehicle as resolved and its response at each speed.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct VehicleResponse {
-    pub vehicle: Vehicle,
+    pub vehicle: Parameters,
     /// One per listed speed; empty when only a range of speeds is given.
     pub responses: Vec<SpeedResponse>,
     /// One compact row per speed of the requested range; absent unless a range was asked for.
@@ -40,10 +40,10 @@ pub struct VehicleResponse {
         GetProblems,
     ))]
 pub async fn presets() -> Json<Vec<Preset>> {
-    Json(halfcar::presets())
+    Json(vehicle::presets())
 }
 
-/// The half-car's modal table: natural and damped frequencies, damping ratios, mode shapes.
+/// The vehicle's modal table: natural and damped frequencies, damping ratios, mode shapes.
 #[utoipa::path(post, path = "/v1/vehicle/modes", tag = "vehicle",
     request_body(content = Option<ModesRequest>, description = "The vehicle (default `barbosa-2011`); an empty body is the default; may be gzip (`Content-Encoding: gzip`)",
         example = json!({"vehicle": {"preset": "barbosa-2011"}})),
@@ -62,8 +62,8 @@ pub async fn modes(
     let body = state
         .compute
         .run(&admission, move || -> Result<Vec<u8>, AppError> {
-            let modes = halfcar::modes(&vehicle)?;
-            let vehicle = *vehicle.parameters();
+            let modes = modal_table(&vehicle.system())?;
+            let vehicle = vehicle.parameters();
             serde_json::to_vec(&ModesResponse { vehicle, modes })
                 .map_err(|e| AppError::Internal(e.to_string()))
         })
@@ -100,13 +100,13 @@ pub async fn response(
         .compute
         .run(&admission, move || -> Result<Vec<u8>, AppError> {
             // One solve per frequency for the listed speeds and the sweep alike.
-            let model = FrequencyModel::new(&vehicle, &grid.frequencies());
+            let model = FrequencyModel::new(vehicle.system(), &grid.frequencies());
             let listed = speeds.as_ref().map_or(&[][..], Speeds::kmh);
             let responses = response::responses_on(&model, listed, &road, &comfort);
             let speed_sweep = sweep
                 .as_ref()
                 .map(|r| sweep::rows(&model, &road, r.speeds(), &comfort));
-            let vehicle = *vehicle.parameters();
+            let vehicle = vehicle.parameters();
             serde_json::to_vec(&VehicleResponse {
                 vehicle,
                 responses,

@@ -6,7 +6,8 @@
 //!
 //! * [`json`] — JSON bodies read as the contract says: paths in errors, objects only where an
 //!   object is declared, `null` only where a schema allows it.
-//! * [`vehicle`] — a preset or every parameter, resolved into the core's [`HalfCar`].
+//! * [`vehicle`] — a preset, the half-car's parameters or a vehicle on axles, resolved into the
+//!   core's [`Model`].
 //! * [`profile`] — a profile in JSON, into the core's [`Profile`].
 //! * [`options`] — speeds, segments, the frequency grid; the rule for an option given twice.
 //! * [`iri`] — the IRI's segments, continuous series and localized roughness.
@@ -15,7 +16,7 @@
 //! * [`road`] — the vehicle-alone requests and their model roads.
 //! * [`schema`] — the schemas a derive cannot write.
 //!
-//! Every bound is checked once, where the core type is made ([`Profile`], [`HalfCar`],
+//! Every bound is checked once, where the core type is made ([`Profile`], [`Model`],
 //! [`Speeds`](crate::spectral::Speeds), [`FrequencyGrid`](crate::spectral::FrequencyGrid),
 //! [`Road`](crate::spectral::response::Road)); this layer only maps shapes and names. The bounds
 //! are far beyond any real road or vehicle and keep every intermediate and every number of a
@@ -45,7 +46,7 @@ use crate::formats::upload::{ReadError, UploadReader};
 use crate::formats::{table_to_upload, Table, UploadError};
 use crate::spectral::report::ProfileColumns;
 use crate::spectral::{
-    analyze, AnalysisOptions, HalfCar, InvalidInput, Profile, ProfileError, Report, TooManySamples,
+    analyze, AnalysisOptions, InvalidInput, Model, Profile, ProfileError, Report, TooManySamples,
 };
 
 /// Why a request could not become the core's inputs.
@@ -96,7 +97,7 @@ impl From<ReadError> for RequestError {
 #[derive(Debug, Clone)]
 pub struct AnalysisInputs {
     pub profile: Profile,
-    pub vehicle: HalfCar,
+    pub vehicle: Model,
     pub options: AnalysisOptions,
     /// The columns of a table upload used as stations and tracks, for the report's
     /// `profile.columns` (`None` for a JSON profile).

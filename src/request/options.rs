@@ -9,7 +9,7 @@ use super::vehicle::VehicleSpec;
 use crate::spectral::iri::IriUnits;
 use crate::spectral::psd::PsdOptions;
 use crate::spectral::response::{FrequencyGrid, Scale, Speeds};
-use crate::spectral::{AnalysisOptions, HalfCar, InvalidInput};
+use crate::spectral::{AnalysisOptions, InvalidInput, Model};
 use serde::Deserialize;
 use utoipa::ToSchema;
 
@@ -92,7 +92,7 @@ impl AnalysisSettings {
     /// `speeds` for a range with a list; whatever [`VehicleSpec::resolve`], [`Speeds::new`],
     /// [`SpeedRange::new`](crate::spectral::sweep::SpeedRange::new), [`FrequencyGrid::new`] or
     /// [`Comfort::new`](crate::spectral::comfort::Comfort::new) refuses.
-    pub fn resolve(&self) -> Result<(HalfCar, AnalysisOptions), InvalidInput> {
+    pub fn resolve(&self) -> Result<(Model, AnalysisOptions), InvalidInput> {
         let vehicle = VehicleSpec::resolve(self.vehicle.as_ref())?;
         let (speeds, speed_sweep) =
             resolve_speeds(self.speeds_kmh.as_ref(), self.speeds.as_ref(), || {

@@ -56,6 +56,11 @@ pub struct UploadQuery {
     /// e.g. `left_mm,right_mm` or `2,3` (default: every column but the station's, refused when a
     /// header name says it is not an elevation: speed, lat, lon, time, gps, ...).
     pub tracks: Option<String>,
+    /// The left wheel path's column for a vehicle on axles, by header name or 1-based index, with
+    /// `right`: the same as `tracks=LEFT,RIGHT` (not with `tracks`).
+    pub left: Option<String>,
+    /// The right wheel path's column, with `left`.
+    pub right: Option<String>,
     /// Comma-separated speeds (km/h), e.g. `25.6,120`: 1 to 16, each from 1 to 500.
     pub speeds_kmh: Option<String>,
     /// A vehicle preset.
@@ -93,6 +98,10 @@ pub struct UploadQuery {
     /// Seat point of the comfort figures ahead of the CG (m; negative is behind), from -100 to 100.
     #[param(minimum = -100.0, maximum = 100.0)]
     pub seat_x_m: Option<f64>,
+    /// Seat point of the comfort figures left of the CG (m; negative is right), from -100 to
+    /// 100; a vehicle on axles rolls, so its seat's vertical motion depends on it.
+    #[param(minimum = -100.0, maximum = 100.0)]
+    pub seat_y_m: Option<f64>,
     /// A range of speeds `from:to:step` (km/h), e.g. `20:120:5`, for the `speed_sweep` table: at
     /// most 500 speeds, each from 1 to 500; not with `speeds_kmh`.
     pub speeds: Option<String>,
@@ -138,12 +147,43 @@ impl UploadQuery {
             delimiter: self.delimiter,
             missing: self.missing.unwrap_or_default(),
             station,
-            tracks: self
-                .tracks
+            tracks: self.track_columns()?,
+        })
+    }
+
+    /// `tracks`, or `left` and `right` as the first and the second track.
+    fn track_columns(&self) -> Result<Option<Vec<ColumnRef>>, InvalidInput> {
+        match (&self.tracks, &self.left, &self.right) {
+            (t, None, None) => t
                 .as_deref()
                 .map(|t| parse_column_list("tracks", t))
-                .transpose()?,
-        })
+                .transpose(),
+            (Some(t), _, _) => Err(InvalidInput::new(
+                if self.left.is_some() { "left" } else { "right" },
+                t,
+                "choose the columns with tracks, or with left and right, not both",
+            )),
+            (None, Some(l), Some(r)) => {
+                let one = |field: &str, text: &str| -> Result<ColumnRef, InvalidInput> {
+                    let mut c = parse_column_list(field, text)?;
+                    match c.len() {
+                        1 => Ok(c.remove(0)),
+                        _ => Err(InvalidInput::new(field, text, "names one column")),
+                    }
+                };
+                Ok(Some(vec![one("left", l)?, one("right", r)?]))
+            }
+            (None, Some(l), None) => Err(InvalidInput::new(
+                "right",
+                "absent",
+                format!("left={l} needs right= too (the right wheel path's column)"),
+            )),
+            (None, None, Some(r)) => Err(InvalidInput::new(
+                "left",
+                "absent",
+                format!("right={r} needs left= too (the left wheel path's column)"),
+            )),
+        }
     }
 
     /// The first parameter that says how to read an upload (which a JSON profile does not need).
@@ -159,6 +199,8 @@ impl UploadQuery {
             ("missing", self.missing.is_some()),
             ("station", self.station.is_some()),
             ("tracks", self.tracks.is_some()),
+            ("left", self.left.is_some()),
+            ("right", self.right.is_some()),
         ]
         .into_iter()
         .find_map(|(name, given)| given.then_some(name))
@@ -204,7 +246,10 @@ impl UploadQuery {
             }),
             frequency: custom.then_some(frequency),
             iri_units: self.iri_units,
-            comfort: self.seat_x_m.map(|seat_x_m| ComfortInput { seat_x_m }),
+            comfort: (self.seat_x_m.is_some() || self.seat_y_m.is_some()).then(|| ComfortInput {
+                seat_x_m: self.seat_x_m.unwrap_or(0.0),
+                seat_y_m: self.seat_y_m.unwrap_or(0.0),
+            }),
             speeds: self
                 .speeds
                 .as_deref()

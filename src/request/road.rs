@@ -8,7 +8,7 @@ use super::vehicle::VehicleSpec;
 use crate::spectral::comfort::Comfort;
 use crate::spectral::response::{FrequencyGrid, Road, Speeds, MAX_GD_N0_M3, MAX_WAVINESS};
 use crate::spectral::sweep::SpeedRange;
-use crate::spectral::{HalfCar, InvalidInput};
+use crate::spectral::{InvalidInput, Model};
 use serde::Deserialize;
 use std::borrow::Cow;
 use utoipa::openapi::schema::{OneOfBuilder, Schema};
@@ -132,7 +132,7 @@ pub struct ResponseRequest {
 /// What `POST /v1/vehicle/response` computes, checked.
 #[derive(Debug, Clone)]
 pub struct ResponseInputs {
-    pub vehicle: HalfCar,
+    pub vehicle: Model,
     /// The listed speeds; `None` with a range alone.
     pub speeds: Option<Speeds>,
     pub grid: FrequencyGrid,

@@ -1,8 +1,8 @@
 //! Schemas written by hand, where a derive cannot say it: alternatives, bounds on array items.
 //! Each bound is the core's constant, so the OpenAPI document states exactly what is checked.
 
-use crate::spectral::halfcar;
 use crate::spectral::response::{MAX_SPEEDS, MAX_SPEED_KMH, MIN_SPEED_KMH};
+use crate::spectral::vehicle as halfcar;
 use utoipa::openapi::schema::{
     AdditionalProperties, ArrayBuilder, ObjectBuilder, Schema, SchemaType, Type,
 };

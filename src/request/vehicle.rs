@@ -1,9 +1,14 @@
-//! A vehicle in a request: a preset by name, or every parameter; resolved once into the core's
-//! checked [`HalfCar`].
+//! A vehicle in a request: a preset by name, the half-car's parameters, or a vehicle on axles;
+//! resolved once into the core's checked [`Model`].
 
 use super::json::object_only;
 use super::schema::{closed_object, preset_name_schema};
-use crate::spectral::halfcar::{self, Axle, HalfCar, Vehicle};
+use crate::spectral::vehicle::axles::{
+    MAX_ANTI_ROLL_N_M_PER_RAD, MAX_AXLES, MAX_TRACK_WIDTH_M, MIN_AXLES,
+};
+use crate::spectral::vehicle::{
+    self, Axle, AxleSpec, AxleVehicle, HalfCar, Model, OnAxles, Vehicle,
+};
 use crate::spectral::InvalidInput;
 use serde::{Deserialize, Deserializer};
 use std::borrow::Cow;
@@ -19,6 +24,8 @@ pub enum VehicleSpec {
         preset: String,
     },
     Parameters(VehicleParameters),
+    /// A rigid body on 2 to 5 axles.
+    Axles(AxleVehicleParameters),
 }
 
 impl<'de> Deserialize<'de> for VehicleSpec {
@@ -38,12 +45,22 @@ impl<'de> Deserialize<'de> for VehicleSpec {
                 preset: name.to_string(),
             });
         }
+        let path_error = |e: serde_path_to_error::Error<serde_json::Error>| match e
+            .path()
+            .to_string()
+            .as_str()
+        {
+            "." => D::Error::custom(e.inner()),
+            path => D::Error::custom(format!("{path}: {}", e.inner())),
+        };
+        if value.as_object().is_some_and(|o| o.contains_key("axles")) {
+            return serde_path_to_error::deserialize(value)
+                .map(VehicleSpec::Axles)
+                .map_err(path_error);
+        }
         serde_path_to_error::deserialize(value)
             .map(VehicleSpec::Parameters)
-            .map_err(|e| match e.path().to_string().as_str() {
-                "." => D::Error::custom(e.inner()),
-                path => D::Error::custom(format!("{path}: {}", e.inner())),
-            })
+            .map_err(path_error)
     }
 }
 
@@ -57,8 +74,11 @@ impl PartialSchema for VehicleSpec {
                     .required("preset"),
             )
             .item(Ref::from_schema_name(VehicleParameters::name()))
+            .item(Ref::from_schema_name(AxleVehicleParameters::name()))
             .description(Some(
-                "A vehicle: a preset by name (`{\"preset\": \"barbosa-2011\"}`), or every parameter.",
+                "A vehicle: a preset by name (`{\"preset\": \"barbosa-2011\"}`, \
+                 `{\"preset\": \"eom-full-car\"}`), every parameter of the half-car, or a vehicle \
+                 on axles (`axles`).",
             ))
             .into()
     }
@@ -75,6 +95,11 @@ impl ToSchema for VehicleSpec {
             VehicleParameters::schema(),
         ));
         VehicleParameters::schemas(schemas);
+        schemas.push((
+            AxleVehicleParameters::name().into_owned(),
+            AxleVehicleParameters::schema(),
+        ));
+        AxleVehicleParameters::schemas(schemas);
     }
 }
 
@@ -82,21 +107,26 @@ impl VehicleSpec {
     /// The vehicle, checked; the default preset when `None`.
     ///
     /// # Errors
-    /// `vehicle.preset` that names no preset; any parameter [`HalfCar::new`] refuses.
-    pub fn resolve(spec: Option<&VehicleSpec>) -> Result<HalfCar, InvalidInput> {
-        let v = match spec {
-            None => Vehicle::default(),
-            Some(VehicleSpec::Parameters(p)) => Vehicle::from(*p),
-            Some(VehicleSpec::Preset { preset }) => halfcar::preset(preset).ok_or_else(|| {
-                let names: Vec<_> = halfcar::presets().iter().map(|p| p.name).collect();
+    /// `vehicle.preset` that names no preset; any parameter [`HalfCar::new`] or
+    /// [`OnAxles::new`] refuses.
+    pub fn resolve(spec: Option<&VehicleSpec>) -> Result<Model, InvalidInput> {
+        match spec {
+            None => Ok(Model::default()),
+            Some(VehicleSpec::Parameters(p)) => {
+                HalfCar::new(Vehicle::from(*p), "vehicle").map(Model::HalfCar)
+            }
+            Some(VehicleSpec::Axles(p)) => {
+                OnAxles::new(AxleVehicle::from(p.clone()), "vehicle").map(Model::Axles)
+            }
+            Some(VehicleSpec::Preset { preset }) => vehicle::preset(preset).ok_or_else(|| {
+                let names: Vec<_> = vehicle::presets().iter().map(|p| p.name).collect();
                 InvalidInput::new(
                     "vehicle.preset",
                     preset,
                     format!("is not a preset (presets: {})", names.join(", ")),
                 )
-            })?,
-        };
-        HalfCar::new(v, "vehicle")
+            }),
+        }
     }
 }
 
@@ -159,5 +189,92 @@ impl From<VehicleParameters> for Vehicle {
     }
 }
 
+/// One axle of a vehicle on axles: its position and track width, and each of its two wheels'
+/// parameters (both alike), SI.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields, remote = "Self")]
+pub struct AxlePositionParameters {
+    /// Ahead of the CG (m; behind is negative), at most 100 m either way; axles front to rear.
+    #[schema(minimum = -100.0, maximum = 100.0)]
+    pub x_m: f64,
+    /// Between the wheel centres (m): the left wheel runs on the left track at +t/2, the right
+    /// on the right track at -t/2.
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
+    pub track_width_m: f64,
+    /// Per wheel (N/m).
+    #[schema(exclusive_minimum = 0.0, maximum = 1e9)]
+    pub suspension_stiffness_n_m: f64,
+    /// Per wheel (N s/m).
+    #[schema(minimum = 0.0, maximum = 1e9)]
+    pub suspension_damping_n_s_m: f64,
+    /// Per wheel (kg).
+    #[schema(minimum = 1e-3, maximum = 1e9)]
+    pub unsprung_mass_kg: f64,
+    /// Per wheel (N/m).
+    #[schema(exclusive_minimum = 0.0, maximum = 1e9)]
+    pub tyre_stiffness_n_m: f64,
+    /// Per wheel (N s/m).
+    #[serde(default)]
+    #[schema(minimum = 0.0, maximum = 1e9, default = 0.0)]
+    pub tyre_damping_n_s_m: f64,
+    /// The axle's anti-roll bar (N m/rad of body roll against the axle's roll).
+    #[serde(default)]
+    #[schema(minimum = 0.0, maximum = 1e9, default = 0.0)]
+    pub anti_roll_stiffness_n_m_per_rad: f64,
+}
+
+/// A vehicle on 2 to 5 axles (SPEC §1.13), SI: a rigid body (heave, pitch, roll) and a left and
+/// a right wheel per axle; masses and inertias from 1e-3 to 1e9.
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields, remote = "Self")]
+pub struct AxleVehicleParameters {
+    /// 2 to 5 axles, front to rear.
+    #[schema(min_items = 2, max_items = 5)]
+    pub axles: Vec<AxlePositionParameters>,
+    /// The sprung body (kg).
+    #[schema(minimum = 1e-3, maximum = 1e9)]
+    pub body_mass_kg: f64,
+    /// About the lateral axis through the CG (kg m^2).
+    #[schema(minimum = 1e-3, maximum = 1e9)]
+    pub pitch_inertia_kg_m2: f64,
+    /// About the longitudinal axis through the CG (kg m^2).
+    #[schema(minimum = 1e-3, maximum = 1e9)]
+    pub roll_inertia_kg_m2: f64,
+}
+
+impl From<AxlePositionParameters> for AxleSpec {
+    fn from(a: AxlePositionParameters) -> Self {
+        AxleSpec {
+            x_m: a.x_m,
+            track_width_m: a.track_width_m,
+            suspension_stiffness_n_m: a.suspension_stiffness_n_m,
+            suspension_damping_n_s_m: a.suspension_damping_n_s_m,
+            unsprung_mass_kg: a.unsprung_mass_kg,
+            tyre_stiffness_n_m: a.tyre_stiffness_n_m,
+            tyre_damping_n_s_m: a.tyre_damping_n_s_m,
+            anti_roll_stiffness_n_m_per_rad: a.anti_roll_stiffness_n_m_per_rad,
+        }
+    }
+}
+
+impl From<AxleVehicleParameters> for AxleVehicle {
+    fn from(p: AxleVehicleParameters) -> Self {
+        AxleVehicle {
+            axles: p.axles.into_iter().map(AxleSpec::from).collect(),
+            body_mass_kg: p.body_mass_kg,
+            pitch_inertia_kg_m2: p.pitch_inertia_kg_m2,
+            roll_inertia_kg_m2: p.roll_inertia_kg_m2,
+        }
+    }
+}
+
+// The schema's bounds are the core's constants.
+const _: () = {
+    assert!(MIN_AXLES == 2 && MAX_AXLES == 5);
+    assert!(MAX_TRACK_WIDTH_M == 20.0 && MAX_ANTI_ROLL_N_M_PER_RAD == 1e9);
+};
+
 object_only!(AxleParameters);
+object_only!(AxlePositionParameters);
+object_only!(AxleVehicleParameters);
 object_only!(VehicleParameters);

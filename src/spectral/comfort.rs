@@ -9,6 +9,7 @@
 //! The seat's vertical inertance is I_s = I_z + seat_x_m I_theta (pitch front-up positive), and
 //! a_v = sqrt(a_wz^2 + (k a_wtheta)^2) with k = 0.4 m/rad for pitch on a seat.
 
+use super::ride::Seat;
 use super::InvalidInput;
 use num_complex::Complex64;
 use serde::Serialize;
@@ -20,6 +21,9 @@ pub const MAX_SEAT_X_M: f64 = 100.0;
 /// The multiplying factor k of the pitch weighted RMS in the vibration total value (m/rad:
 /// ISO 2631-1 Table 1, rotational vibration on a seat surface).
 pub const PITCH_FACTOR_M_RAD: f64 = 0.4;
+/// The multiplying factor k of the roll weighted RMS in the vibration total value (m/rad:
+/// ISO 2631-1 Table 1, rotational vibration on a seat surface).
+pub const ROLL_FACTOR_M_RAD: f64 = 0.63;
 /// High-pass band limit f1 of every weighting (Hz).
 pub const BAND_LOW_HZ: f64 = 0.4;
 /// Low-pass band limit f2 of every weighting (Hz).
@@ -76,10 +80,11 @@ impl Weighting {
 }
 
 /// Where the occupant sits: checked when made, so the seat is a finite distance of at most
-/// [`MAX_SEAT_X_M`] from the CG. The default is the CG.
+/// [`MAX_SEAT_X_M`] from the CG ahead or behind, and to either side. The default is the CG.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Comfort {
     seat_x_m: f64,
+    seat_y_m: f64,
 }
 
 impl Comfort {
@@ -105,12 +110,56 @@ impl Comfort {
                 ),
             ));
         }
-        Ok(Self { seat_x_m })
+        Ok(Self {
+            seat_x_m,
+            seat_y_m: 0.0,
+        })
+    }
+
+    /// The seat point `seat_x_m` ahead of the CG and `seat_y_m` to its left (m; the lateral
+    /// position matters to a vehicle that rolls).
+    ///
+    /// # Errors
+    /// As [`Comfort::new`], and `comfort.seat_y_m` likewise.
+    pub fn at(seat_x_m: f64, seat_y_m: f64) -> Result<Self, InvalidInput> {
+        let mut c = Self::new(seat_x_m)?;
+        let y = seat_y_m;
+        if !y.is_finite() {
+            return Err(InvalidInput::new(
+                "comfort.seat_y_m",
+                y,
+                "must be a finite number",
+            ));
+        }
+        if y.abs() > MAX_SEAT_X_M {
+            return Err(InvalidInput::new(
+                "comfort.seat_y_m",
+                y,
+                format!(
+                    "must be within {MAX_SEAT_X_M} m of the CG (left positive, right negative)"
+                ),
+            ));
+        }
+        c.seat_y_m = y;
+        Ok(c)
     }
 
     /// The seat point ahead of the CG (m).
     pub fn seat_x_m(&self) -> f64 {
         self.seat_x_m
+    }
+
+    /// The seat point left of the CG (m).
+    pub fn seat_y_m(&self) -> f64 {
+        self.seat_y_m
+    }
+
+    /// The seat point.
+    pub fn seat(&self) -> Seat {
+        Seat {
+            x_m: self.seat_x_m,
+            y_m: self.seat_y_m,
+        }
     }
 }
 
@@ -169,11 +218,17 @@ pub fn vibration_total_value(a_wz: f64, a_wtheta: f64) -> f64 {
 pub struct ComfortFigures {
     /// The seat point ahead of the CG (m) the vertical figure is for.
     pub seat_x_m: f64,
+    /// The seat point left of the CG (m); vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seat_y_m: Option<f64>,
     /// a_wz: Wk-weighted RMS of the seat point's vertical acceleration (m/s^2).
     pub weighted_vertical_rms_m_s2: f64,
     /// a_wtheta: We-weighted RMS of the body's pitch acceleration (rad/s^2).
     pub weighted_pitch_rms_rad_s2: f64,
-    /// a_v = sqrt(a_wz^2 + (0.4 m/rad a_wtheta)^2) (m/s^2).
+    /// a_wphi: We-weighted RMS of the body's roll acceleration (rad/s^2); vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weighted_roll_rms_rad_s2: Option<f64>,
+    /// a_v = sqrt(a_wz^2 + (0.4 m/rad a_wtheta)^2 [+ (0.63 m/rad a_wphi)^2 on axles]) (m/s^2).
     pub vibration_total_value_m_s2: f64,
     /// Every ISO 2631-1 Annex C reaction whose range holds a_v, mildest first.
     pub reactions: Vec<ComfortReaction>,
@@ -185,8 +240,24 @@ impl ComfortFigures {
         let a_v = vibration_total_value(a_wz, a_wtheta);
         Self {
             seat_x_m,
+            seat_y_m: None,
             weighted_vertical_rms_m_s2: a_wz,
             weighted_pitch_rms_rad_s2: a_wtheta,
+            weighted_roll_rms_rad_s2: None,
+            vibration_total_value_m_s2: a_v,
+            reactions: reactions(a_v),
+        }
+    }
+
+    /// The figures of a vehicle that rolls: a_v = sqrt(a_wz^2 + (0.4 a_wtheta)^2 + (0.63 a_wphi)^2).
+    pub fn with_roll(seat: Seat, a_wz: f64, a_wtheta: f64, a_wphi: f64) -> Self {
+        let a_v = vibration_total_value(a_wz, a_wtheta).hypot(ROLL_FACTOR_M_RAD * a_wphi);
+        Self {
+            seat_x_m: seat.x_m,
+            seat_y_m: Some(seat.y_m),
+            weighted_vertical_rms_m_s2: a_wz,
+            weighted_pitch_rms_rad_s2: a_wtheta,
+            weighted_roll_rms_rad_s2: Some(a_wphi),
             vibration_total_value_m_s2: a_v,
             reactions: reactions(a_v),
         }

@@ -4,8 +4,10 @@
 //! * [`psd`] — its one-sided displacement PSD by Welch's method, and 1/3-octave band averages.
 //! * [`iso8608`] — the ISO 8608 roughness class fitted to those bands.
 //! * [`iri`] — the International Roughness Index (ASTM E1926, the Golden Car).
-//! * [`vehicle`] — the half-car's parameters, the presets, and [`HalfCar`], a checked vehicle.
-//! * [`halfcar`] — the 4-DOF half-car of Barbosa (2011): its matrices and the modal table.
+//! * [`vehicle`] — the one vehicle abstraction (a linear [`vehicle::System`]), the half-car of
+//!   Barbosa (2011), vehicles on 2 to 5 axles, the presets and the modal table.
+//! * [`tracks`] — two measured wheel paths: their PSDs and cross-spectral density.
+//! * [`coherence`] — an isotropic model road's coherence between two wheel paths.
 //! * [`grid`] — the frequency grid of the responses.
 //! * [`speeds`] — the listed speeds of the responses.
 //! * [`response`] — speed-dependent inertance with the wheelbase delay, and the ride response to a road.
@@ -22,9 +24,9 @@
 //! resampling to more samples than the caller's limit ([`TooManySamples`], in a [`ProfileError`]),
 //! which is a limit exceeded rather than a value refused.
 
+pub mod coherence;
 pub mod comfort;
 pub mod grid;
-pub mod halfcar;
 pub mod iri;
 pub mod iso8608;
 pub mod profile;
@@ -37,14 +39,16 @@ pub mod roadholding;
 pub mod speeds;
 pub mod sweep;
 pub mod synthetic;
+pub mod tracks;
 pub mod units;
 pub mod vehicle;
 
-pub use halfcar::{Axle, HalfCar, Mode, Vehicle};
 pub use profile::{Profile, ProfileError, TooManySamples, Units};
 pub use report::{analyze, AnalysisOptions, Report};
-pub use response::{FrequencyGrid, Speeds};
+pub use response::{FrequencyGrid, Speeds, TwoTracks};
 pub use units::DistanceUnits;
+pub use vehicle::halfcar;
+pub use vehicle::{Axle, HalfCar, Mode, Model, Vehicle};
 
 use std::fmt::Display;
 

@@ -7,6 +7,7 @@
 //! not fill a segment are not used.
 
 use super::{positive, InvalidInput};
+use num_complex::Complex64;
 use realfft::RealFftPlanner;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -162,6 +163,117 @@ pub struct Welch {
 /// assert!((power - 0.5e-6).abs() < 1e-9);
 /// ```
 pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> Welch {
+    let bins = nperseg / 2 + 1;
+    let mut acc = vec![0.0f64; bins];
+    let (segments, sum_w2) = segment_spectra(z, nperseg, |_, spectrum| {
+        for (a, c) in acc.iter_mut().zip(spectrum) {
+            *a += c.norm_sqr();
+        }
+    });
+    density_scale(&mut acc, dx, nperseg, sum_w2, segments);
+    let df = 1.0 / (nperseg as f64 * dx);
+    Welch {
+        spatial_frequency_cpm: (0..bins).map(|k| k as f64 * df).collect(),
+        gd_m3: acc,
+        segments,
+    }
+}
+
+/// A Welch cross-spectral estimate of two tracks (same segments, window, overlap, detrend).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossWelch {
+    /// Bin frequencies (cycles/m), 0 to Nyquist.
+    pub spatial_frequency_cpm: Vec<f64>,
+    /// One-sided PSD of the left track (m^3).
+    pub left_m3: Vec<f64>,
+    /// One-sided PSD of the right track (m^3).
+    pub right_m3: Vec<f64>,
+    /// One-sided cross-spectral density G_LR = E[Z_L conj(Z_R)] (m^3): in scipy's convention
+    /// `scipy.signal.csd(right, left)`.
+    pub cross_m3: Vec<Complex64>,
+    pub segments: usize,
+}
+
+/// Welch's PSDs of `left` and `right` and their cross-spectral density G_LR = E[Z_L conj(Z_R)],
+/// each segment detrended and windowed as [`welch`] does; `left_m3` and `right_m3` are bit for
+/// bit [`welch`]'s.
+///
+/// # Panics
+/// When the tracks' lengths differ, or as [`welch`].
+pub fn cross_welch(left: &[f64], right: &[f64], dx: f64, nperseg: usize) -> CrossWelch {
+    assert_eq!(left.len(), right.len(), "tracks of one profile");
+    let bins = nperseg / 2 + 1;
+    // The left segments' spectra kept (segments x bins), then the right pass pairs with them.
+    let mut kept: Vec<Complex64> = Vec::new();
+    let mut left_acc = vec![0.0f64; bins];
+    let (segments, sum_w2) = segment_spectra(left, nperseg, |_, spectrum| {
+        for (a, c) in left_acc.iter_mut().zip(spectrum) {
+            *a += c.norm_sqr();
+        }
+        kept.extend_from_slice(spectrum);
+    });
+    let mut right_acc = vec![0.0f64; bins];
+    let mut cross = vec![Complex64::ZERO; bins];
+    segment_spectra(right, nperseg, |s, spectrum| {
+        let zl = &kept[s * bins..(s + 1) * bins];
+        for (((a, x), c), l) in right_acc
+            .iter_mut()
+            .zip(cross.iter_mut())
+            .zip(spectrum)
+            .zip(zl)
+        {
+            *a += c.norm_sqr();
+            *x += l * c.conj();
+        }
+    });
+    density_scale(&mut left_acc, dx, nperseg, sum_w2, segments);
+    density_scale(&mut right_acc, dx, nperseg, sum_w2, segments);
+    let scale = density_factors(dx, nperseg, sum_w2, segments);
+    for (k, x) in cross.iter_mut().enumerate() {
+        *x *= scale(k);
+    }
+    let df = 1.0 / (nperseg as f64 * dx);
+    CrossWelch {
+        spatial_frequency_cpm: (0..bins).map(|k| k as f64 * df).collect(),
+        left_m3: left_acc,
+        right_m3: right_acc,
+        cross_m3: cross,
+        segments,
+    }
+}
+
+/// The density scaling of bin k: dx / (sum w^2 segments), doubled but for DC (and an even N's
+/// Nyquist bin).
+fn density_factors(dx: f64, n: usize, sum_w2: f64, segments: usize) -> impl Fn(usize) -> f64 {
+    let scale = dx / (sum_w2 * segments as f64);
+    let bins = n / 2 + 1;
+    let last_doubled = if n % 2 == 0 { bins - 1 } else { bins };
+    move |k| {
+        if k == 0 || k >= last_doubled {
+            scale
+        } else {
+            2.0 * scale
+        }
+    }
+}
+
+/// Scale summed |Z|^2 to the one-sided density.
+fn density_scale(acc: &mut [f64], dx: f64, n: usize, sum_w2: f64, segments: usize) {
+    let scale = density_factors(dx, n, sum_w2, segments);
+    for (k, a) in acc.iter_mut().enumerate() {
+        *a *= scale(k);
+    }
+}
+
+/// Each Welch segment of `z` detrended, windowed and transformed, passed in order to `visit`
+/// (its index and its rfft); returns the segment count and sum w^2.
+///
+/// The FFT is planned once and every buffer reused across segments.
+fn segment_spectra(
+    z: &[f64],
+    nperseg: usize,
+    mut visit: impl FnMut(usize, &[Complex64]),
+) -> (usize, f64) {
     assert!(
         nperseg >= 2 && nperseg <= z.len(),
         "segment of {nperseg} samples for {} samples",
@@ -170,7 +282,6 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> Welch {
     let n = nperseg;
     let hop = n - n / 2;
     let segments = (z.len() - n) / hop + 1;
-    let bins = n / 2 + 1;
 
     // Periodic Hann window w_j = 0.5 - 0.5 cos(2 pi j / N), and w_j t_j with t_j = j - (N-1)/2 for
     // the detrend: y_j - mean - beta t_j, beta = sum(t y) / sum(t^2), is the least-squares residual.
@@ -187,9 +298,8 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> Welch {
     let mut input = fft.make_input_vec();
     let mut spectrum = fft.make_output_vec();
     let mut scratch = fft.make_scratch_vec();
-    let mut acc = vec![0.0f64; bins];
 
-    let mut one_segment = |seg: &[f64], (sum_y, sum_ty): (f64, f64)| {
+    let mut one_segment = |index: usize, seg: &[f64], (sum_y, sum_ty): (f64, f64)| {
         let origin = seg[0];
         let mean = sum_y / n as f64;
         let beta = sum_ty / sum_t2;
@@ -198,9 +308,7 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> Welch {
         }
         fft.process_with_scratch(&mut input, &mut spectrum, &mut scratch)
             .expect("buffers sized by the plan");
-        for (a, c) in acc.iter_mut().zip(&spectrum) {
-            *a += c.norm_sqr();
-        }
+        visit(index, &spectrum);
     };
     // The detrend sums are two serial chains of N additions per segment (their order fixes the
     // result's rounding), so they are latency-bound: run SUM_LANES segments' chains side by side,
@@ -209,31 +317,16 @@ pub fn welch(z: &[f64], dx: f64, nperseg: usize) -> Welch {
     while s + SUM_LANES <= segments {
         let starts: [usize; SUM_LANES] = std::array::from_fn(|l| (s + l) * hop);
         let sums = detrend_sums(z, starts, &t);
-        for (start, sum) in starts.into_iter().zip(sums) {
-            one_segment(&z[start..start + n], sum);
+        for (l, (start, sum)) in starts.into_iter().zip(sums).enumerate() {
+            one_segment(s + l, &z[start..start + n], sum);
         }
         s += SUM_LANES;
     }
     for s in s..segments {
         let [sum] = detrend_sums(z, [s * hop], &t);
-        one_segment(&z[s * hop..s * hop + n], sum);
+        one_segment(s, &z[s * hop..s * hop + n], sum);
     }
-
-    let scale = dx / (sum_w2 * segments as f64);
-    let last_doubled = if n % 2 == 0 { bins - 1 } else { bins };
-    for (k, a) in acc.iter_mut().enumerate() {
-        *a *= if k == 0 || k >= last_doubled {
-            scale
-        } else {
-            2.0 * scale
-        };
-    }
-    let df = 1.0 / (n as f64 * dx);
-    Welch {
-        spatial_frequency_cpm: (0..bins).map(|k| k as f64 * df).collect(),
-        gd_m3: acc,
-        segments,
-    }
+    (segments, sum_w2)
 }
 
 /// Segments whose detrend sums [`detrend_sums`] computes side by side.

@@ -1,7 +1,6 @@
 //! The whole analysis of one profile: the one code path every caller (HTTP, CLI, benches) uses.
 
 use super::comfort::Comfort;
-use super::halfcar::{self, HalfCar, Mode, Vehicle};
 use super::iri::units::WithUnits;
 use super::iri::{
     self, ContinuousIri, ContinuousOptions, IriOptions, IriPlan, IriSegment, IriUnits,
@@ -10,9 +9,10 @@ use super::iri::{
 use super::iso8608::{self, Iso8608};
 use super::profile::Profile;
 use super::psd::{self, PsdOptions, RoadPsd};
-use super::response::{self, FrequencyGrid, Road, SpeedResponse, Speeds};
+use super::response::{self, FrequencyGrid, Road, SpeedResponse, Speeds, TwoTracks};
 use super::ride::FrequencyModel;
 use super::sweep::{self, SpeedRange, SweepRow};
+use super::vehicle::{modes, Mode, Model, Parameters};
 use super::InvalidInput;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -152,7 +152,8 @@ pub struct Report {
     /// `null` when no 1/3-octave band lies in the fit band (a warning says so).
     pub iso8608: Option<Iso8608>,
     pub iri: IriReport,
-    pub vehicle: Vehicle,
+    /// The vehicle's parameters as resolved: the half-car's, or a vehicle on axles.
+    pub vehicle: Parameters,
     pub modes: Vec<Mode>,
     pub responses: Vec<SpeedResponse>,
     /// One compact row per speed of the requested range; absent unless a range was asked for.
@@ -170,10 +171,10 @@ pub struct Report {
 /// An [`InvalidInput`] naming the segment length or profile property out of range.
 ///
 /// ```
-/// use ridespec::spectral::{analyze, AnalysisOptions, HalfCar, Profile, Units};
+/// use ridespec::spectral::{analyze, AnalysisOptions, Model, Profile, Units};
 /// let z: Vec<f64> = (0..4000).map(|i| 1e-3 * (0.05 * i as f64).sin()).collect();
 /// let profile = Profile::uniform(vec![z], 0.25, 0.0, Units::M).unwrap();
-/// let report = analyze(&profile, &HalfCar::default(), &AnalysisOptions::default()).unwrap();
+/// let report = analyze(&profile, &Model::default(), &AnalysisOptions::default()).unwrap();
 /// assert_eq!(report.modes.len(), 4);
 /// assert!(report.iri.m_per_km > 0.0);
 /// ```
@@ -183,7 +184,7 @@ pub struct Report {
 /// [`psd::segment_samples`] and [`iri::check_segment_length`]); a profile too short for a PSD.
 pub fn analyze(
     profile: &Profile,
-    vehicle: &HalfCar,
+    vehicle: &Model,
     options: &AnalysisOptions,
 ) -> Result<Report, InvalidInput> {
     let dx = profile.spacing_m();
@@ -255,9 +256,24 @@ pub fn analyze(
             road_psd.resolved_band_cpm[0], road_psd.resolved_band_cpm[1]
         ));
     }
-    let modes = halfcar::modes(vehicle)?;
-    let model = FrequencyModel::new(vehicle, &options.frequency.frequencies());
-    let road = Road::Measured(&road_psd);
+    let system = vehicle.system();
+    let modes = modes::modes(&system)?;
+    let model = FrequencyModel::new(system, &options.frequency.frequencies());
+    // A vehicle on axles runs its left wheels on the first track and its right wheels on the
+    // second; the half-car, and any vehicle on one track, on the (mean) PSD.
+    let two_tracks = (model.system().roll && tracks.len() >= 2)
+        .then(|| TwoTracks::new(&tracks[0], &tracks[1], dx, &road_psd));
+    if model.system().roll && tracks.len() == 1 {
+        warnings.push(
+            "one track drives both sides of the vehicle: its roll is not excited (upload two \
+             tracks, left then right, for the roll response)"
+                .to_string(),
+        );
+    }
+    let road = match &two_tracks {
+        Some(t) => Road::TwoTracks(t),
+        None => Road::Measured(&road_psd),
+    };
     let listed = options.speeds.as_ref().map_or(&[][..], Speeds::kmh);
     let responses = response::responses_on(&model, listed, &road, &options.comfort);
     let speed_sweep = options
@@ -306,12 +322,26 @@ pub fn analyze(
         psd: road_psd,
         iso8608: iso,
         iri,
-        vehicle: *vehicle.parameters(),
+        vehicle: vehicle.parameters(),
         modes,
         responses,
         speed_sweep,
         warnings,
     })
+}
+
+impl Report {
+    /// The vehicle's wheel names (`front`, `rear`, or `axle_1_left`, ...), from its modes' shapes
+    /// less the body DOFs: `None` when the report has no mode.
+    pub fn responses_wheels(&self) -> Option<Vec<String>> {
+        let shape = &self.modes.first()?.shape.0;
+        let body = if shape.iter().any(|(n, _)| n == "roll") {
+            3
+        } else {
+            2
+        };
+        Some(shape[body..].iter().map(|(n, _)| n.clone()).collect())
+    }
 }
 
 /// The PSD of one track, or the mean of the tracks' PSDs (each wheel path is a sample of the same

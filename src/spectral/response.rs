@@ -1,4 +1,4 @@
-//! Frequency response of the half-car with the wheelbase delay, and its ride response to a road.
+//! Frequency response of a vehicle with its wheels' delays, and its ride response to a road.
 //!
 //! The front wheel sees u_f = U(omega), the rear u_r = U(omega) e^(-i omega T) with T = L/V. The
 //! receptance H solves (K - omega^2 M + i omega C) H = [0, 0, k_tf + i omega c_tf,
@@ -9,14 +9,15 @@
 use super::comfort::Comfort;
 use super::comfort::ComfortFigures;
 pub use super::grid::{FrequencyGrid, Scale, MAX_FREQUENCY_HZ, MAX_POINTS, MIN_FREQUENCY_HZ};
-use super::halfcar::HalfCar;
 use super::iso8608;
 use super::psd::RoadPsd;
 use super::ride::{self, FrequencyModel, RoadInput, SpeedFigures};
 use super::roadholding::{SuspensionTravel, TyreLoad};
 pub use super::speeds::{Speeds, DEFAULT_SPEEDS_KMH, MAX_SPEEDS, MAX_SPEED_KMH, MIN_SPEED_KMH};
+pub use super::tracks::TwoTracks;
+use super::vehicle::{Model, System};
 use super::{positive, InvalidInput};
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -36,6 +37,8 @@ pub enum Road<'a> {
     Model { gd_n0_m3: f64, waviness: f64 },
     /// A measured PSD, interpolated log-log within its resolved band and not extrapolated.
     Measured(&'a RoadPsd),
+    /// Two measured tracks (left, right) with their cross-spectrum, for a vehicle on axles.
+    TwoTracks(&'a TwoTracks),
 }
 
 impl Road<'_> {
@@ -91,68 +94,80 @@ pub struct Spectrum {
 pub struct SpeedResponse {
     pub speed_kmh: f64,
     pub speed_mps: f64,
-    /// T = L / V (s).
+    /// T = L / V (s), L front axle to rear axle.
     pub axle_delay_s: f64,
     pub frequency_hz: Vec<f64>,
-    /// Body bounce acceleration per unit front input ((m/s^2)/m).
+    /// Body heave acceleration at the CG per unit in-phase input at the front axle ((m/s^2)/m).
     pub vertical_inertance: Spectrum,
-    /// Body pitch acceleration per unit front input ((rad/s^2)/m).
+    /// Body pitch acceleration per unit in-phase input at the front axle ((rad/s^2)/m).
     pub pitch_inertance: Spectrum,
-    /// S_u(f) = G_d(f/V)/V (m^2/Hz); `null` without a road, and outside the covered band.
+    /// Body roll acceleration per unit anti-phase input (left +1, right -1) at the front axle
+    /// ((rad/s^2)/m); vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub roll_inertance: Option<Spectrum>,
+    /// S_u(f) = G_d(f/V)/V (m^2/Hz; on two tracks the mean of theirs); `null` without a road,
+    /// and outside the covered band.
     pub road_input_psd_m2_hz: Option<Vec<Option<f64>>>,
-    /// |I_z|^2 S_u ((m/s^2)^2/Hz).
+    /// The heave acceleration PSD on the road ((m/s^2)^2/Hz): |I_z|^2 S_u on one wheel path.
     pub vertical_acceleration_psd: Option<Vec<Option<f64>>>,
-    /// |I_theta|^2 S_u ((rad/s^2)^2/Hz).
+    /// The pitch acceleration PSD on the road ((rad/s^2)^2/Hz).
     pub pitch_acceleration_psd: Option<Vec<Option<f64>>>,
+    /// The roll acceleration PSD on the road ((rad/s^2)^2/Hz); vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Vec<Option<f64>>>)]
+    pub roll_acceleration_psd: Option<Option<Vec<Option<f64>>>>,
     /// sqrt of the trapezoid integral of the vertical PSD over the covered grid points.
     pub vertical_acceleration_rms_m_s2: Option<f64>,
     pub pitch_acceleration_rms_rad_s2: Option<f64>,
+    /// Vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<f64>)]
+    pub roll_acceleration_rms_rad_s2: Option<Option<f64>>,
     /// The grid band where the road input is known: all of it for a model road, the measured PSD's
     /// resolved bins times V for a profile; `null` without a road or when no grid point is covered.
     pub covered_band_hz: Option<[f64; 2]>,
     /// ISO 2631-1 comfort at the seat point, over the covered band; `null` where the RMS values are.
     pub comfort: Option<ComfortFigures>,
-    /// Dynamic tyre force, static load, DLC and contact-loss probability per axle; `null` where
-    /// the RMS values are.
+    /// Dynamic tyre force, static load, DLC and contact-loss probability per wheel (`front`,
+    /// `rear` for the half-car; `axle_1_left`, ... with the road stress factor on axles); `null`
+    /// where the RMS values are.
     pub tyre_load: Option<TyreLoad>,
-    /// RMS suspension travel per axle (m); `null` where the RMS values are.
+    /// RMS suspension travel per wheel (m); `null` where the RMS values are.
     pub suspension_travel_rms_m: Option<SuspensionTravel>,
 }
 
-/// Receptance [z_b, theta, z_f, z_r] at `omega` (rad/s) for wheel inputs `u_f`, `u_r`.
-pub fn receptance(v: &HalfCar, omega: f64, u_f: Complex64, u_r: Complex64) -> [Complex64; 4] {
-    let (m, c, k) = (v.mass(), v.damping(), v.stiffness());
-    let a = Matrix4::<Complex64>::from_fn(|i, j| {
-        Complex64::new(k[i][j] - omega * omega * m[i][j], omega * c[i][j])
-    });
-    let rhs = Vector4::new(
-        Complex64::ZERO,
-        Complex64::ZERO,
+/// The receptance of every DOF of `system` at `omega` (rad/s) for the wheel inputs `u` (one per
+/// wheel), by a direct solve of (K - omega^2 M + i omega C) H = sum_w e_w (k_t + i omega c_t) u_w.
+/// NaN for a singular dynamic stiffness, never a panic.
+pub fn receptance(system: &System, omega: f64, u: &[Complex64]) -> Vec<Complex64> {
+    let n = system.n();
+    let a = DMatrix::<Complex64>::from_fn(n, n, |i, j| {
+        let m = if i == j { system.mass[i] } else { 0.0 };
         Complex64::new(
-            v.front.tyre_stiffness_n_m,
-            omega * v.front.tyre_damping_n_s_m,
-        ) * u_f,
-        Complex64::new(v.rear.tyre_stiffness_n_m, omega * v.rear.tyre_damping_n_s_m) * u_r,
-    );
-    // The dynamic stiffness of a validated vehicle is regular at every real omega (damping > 0
-    // or not, the undamped resonances are measure-zero); a singular solve gives NaN, never a panic.
-    let h = a
-        .lu()
+            system.stiffness[(i, j)] - omega * omega * m,
+            omega * system.damping[(i, j)],
+        )
+    });
+    let mut rhs = DVector::<Complex64>::zeros(n);
+    for (w, u) in system.wheels.iter().zip(u) {
+        rhs[w.dof] += Complex64::new(w.tyre_stiffness_n_m, omega * w.tyre_damping_n_s_m) * u;
+    }
+    a.lu()
         .solve(&rhs)
-        .unwrap_or_else(|| Vector4::repeat(Complex64::new(f64::NAN, f64::NAN)));
-    [h[0], h[1], h[2], h[3]]
+        .map(|h| h.iter().copied().collect())
+        .unwrap_or_else(|| vec![Complex64::new(f64::NAN, f64::NAN); n])
 }
 
-/// (vertical, pitch) inertance at `f_hz` for the wheelbase delay of `speed_mps`.
-pub fn inertance(v: &HalfCar, speed_mps: f64, f_hz: f64) -> (Complex64, Complex64) {
+/// (vertical, pitch) inertance at `f_hz` for an in-phase unit input delayed to each wheel at
+/// `speed_mps`.
+pub fn inertance(system: &System, speed_mps: f64, f_hz: f64) -> (Complex64, Complex64) {
     let omega = 2.0 * PI * f_hz;
-    let delay = v.wheelbase_m() / speed_mps;
-    let h = receptance(
-        v,
-        omega,
-        Complex64::ONE,
-        Complex64::from_polar(1.0, -omega * delay),
-    );
+    let u: Vec<Complex64> = system
+        .wheels
+        .iter()
+        .map(|w| Complex64::from_polar(1.0, -omega * w.behind_front_m / speed_mps))
+        .collect();
+    let h = receptance(system, omega, &u);
     (h[0] * -(omega * omega), h[1] * -(omega * omega))
 }
 
@@ -172,19 +187,26 @@ pub fn interpolate_psd(psd: &RoadPsd, n: f64) -> Option<f64> {
 }
 
 /// [`interpolate_psd`] with the resolved bins already found.
-pub(crate) fn interpolate_within(
-    psd: &RoadPsd,
+pub(crate) fn interpolate_within(psd: &RoadPsd, bins: (usize, usize), n: f64) -> Option<f64> {
+    interpolate_bins(&psd.spatial_frequency_cpm, &psd.gd_m3, bins, n).map(|(g, _)| g)
+}
+
+/// `values` at `n`, log-log between the two neighbouring bins of `freqs` (uniform bins from 0),
+/// and the lower bin's index; `None` outside the bins `first..=last`.
+pub(crate) fn interpolate_bins(
+    freqs: &[f64],
+    values: &[f64],
     (first, last): (usize, usize),
     n: f64,
-) -> Option<f64> {
-    let bins = &psd.spatial_frequency_cpm;
+) -> Option<(f64, usize)> {
+    let bins = freqs;
     if !(n >= bins[first] && n <= bins[last]) {
         return None;
     }
     let df = bins[1] - bins[0];
     let j = ((n / df).floor() as usize).clamp(first, last - 1);
-    let (n0, n1, g0, g1) = (bins[j], bins[j + 1], psd.gd_m3[j], psd.gd_m3[j + 1]);
-    Some(log_log(n, (n0, g0), (n1, g1)))
+    let (n0, n1, g0, g1) = (bins[j], bins[j + 1], values[j], values[j + 1]);
+    Some((log_log(n, (n0, g0), (n1, g1)), j))
 }
 
 /// `g` at `n` on the straight line through two points in log-log axes (a power law between
@@ -201,11 +223,11 @@ fn log_log(n: f64, (n0, g0): (f64, f64), (n1, g1): (f64, f64)) -> f64 {
 
 /// The response at one speed on the given frequencies, the seat at the CG (see [`responses`]
 /// for another seat). The vehicle and speed are taken as they are; [`responses`] checks them.
-pub fn speed_response(v: &HalfCar, speed_kmh: f64, freqs: &[f64], road: &Road) -> SpeedResponse {
-    let model = FrequencyModel::new(v, freqs);
+pub fn speed_response(v: &Model, speed_kmh: f64, freqs: &[f64], road: &Road) -> SpeedResponse {
+    let model = FrequencyModel::new(v.system(), freqs);
     response_on(
         &model,
-        &RoadInput::new(road),
+        &RoadInput::new(road, model.system()),
         speed_kmh,
         &Comfort::default(),
     )
@@ -221,31 +243,37 @@ fn response_on(
 ) -> SpeedResponse {
     let speed_mps = speed_kmh / 3.6;
     let points = model.frequencies().count();
-    let (mut iz, mut ith, mut su) = (
+    let rolls = model.system().roll;
+    let mut iz = Vec::with_capacity(points);
+    let mut ith = Vec::with_capacity(points);
+    let mut iph = Vec::with_capacity(if rolls { points } else { 0 });
+    let mut su = Vec::with_capacity(points);
+    let (mut gz, mut gth, mut gph) = (
         Vec::with_capacity(points),
         Vec::with_capacity(points),
         Vec::with_capacity(points),
     );
-    let figures = ride::speed_figures(model, road, speed_kmh, comfort.seat_x_m(), |p| {
+    let figures = ride::speed_figures(model, road, speed_kmh, comfort.seat(), true, |p| {
         iz.push(p.vertical_inertance);
         ith.push(p.pitch_inertance);
+        if let Some(r) = p.roll_inertance {
+            iph.push(r);
+        }
         su.push(p.road_input);
+        gz.push(p.vertical_psd);
+        gth.push(p.pitch_psd);
+        gph.push(p.roll_psd);
     });
     let spectrum = |xs: &[Complex64]| Spectrum {
         magnitude: xs.iter().map(|x| x.norm()).collect(),
         phase_deg: xs.iter().map(|x| x.arg().to_degrees()).collect(),
     };
-    let weighted = |i: &[Complex64]| -> Vec<Option<f64>> {
-        su.iter()
-            .zip(i)
-            .map(|(s, x)| s.map(|s| x.norm_sqr() * s))
-            .collect()
-    };
-    let with_road = !matches!(road, RoadInput::None);
+    let with_road = !road.is_none();
     let SpeedFigures {
         covered_band_hz,
         vertical_acceleration_rms_m_s2,
         pitch_acceleration_rms_rad_s2,
+        roll_acceleration_rms_rad_s2,
         comfort,
         tyre_load,
         suspension_travel_rms_m,
@@ -257,11 +285,14 @@ fn response_on(
         frequency_hz: model.frequencies().collect(),
         vertical_inertance: spectrum(&iz),
         pitch_inertance: spectrum(&ith),
-        vertical_acceleration_psd: with_road.then(|| weighted(&iz)),
-        pitch_acceleration_psd: with_road.then(|| weighted(&ith)),
+        roll_inertance: rolls.then(|| spectrum(&iph)),
+        vertical_acceleration_psd: with_road.then_some(gz),
+        pitch_acceleration_psd: with_road.then_some(gth),
+        roll_acceleration_psd: rolls.then(|| with_road.then_some(gph)),
         road_input_psd_m2_hz: with_road.then_some(su),
         vertical_acceleration_rms_m_s2,
         pitch_acceleration_rms_rad_s2,
+        roll_acceleration_rms_rad_s2: rolls.then_some(roll_acceleration_rms_rad_s2),
         covered_band_hz,
         comfort,
         tyre_load,
@@ -269,16 +300,16 @@ fn response_on(
     }
 }
 
-/// The responses at every speed with the seat `comfort.seat_x_m()` ahead of the CG (every
-/// input is checked when it is made).
+/// The responses at every speed with the seat of `comfort` (every input is checked when it is
+/// made).
 pub fn responses(
-    v: &HalfCar,
+    v: &Model,
     speeds: &Speeds,
     grid: &FrequencyGrid,
     road: &Road,
     comfort: &Comfort,
 ) -> Vec<SpeedResponse> {
-    let model = FrequencyModel::new(v, &grid.frequencies());
+    let model = FrequencyModel::new(v.system(), &grid.frequencies());
     responses_on(&model, speeds.kmh(), road, comfort)
 }
 
@@ -289,7 +320,7 @@ pub fn responses_on(
     road: &Road,
     comfort: &Comfort,
 ) -> Vec<SpeedResponse> {
-    let input = RoadInput::new(road);
+    let input = RoadInput::new(road, model.system());
     speeds_kmh
         .iter()
         .map(|&s| response_on(model, &input, s, comfort))

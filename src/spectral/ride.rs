@@ -1,115 +1,121 @@
-//! The per-speed ride figures: the one computation behind every listed speed and every row of a
-//! speed sweep, so that the same speed gives the same numbers, bit for bit, in both.
+//! The per-speed ride figures of any vehicle [`System`]: the one computation behind every listed
+//! speed and every row of a speed sweep, so that the same speed gives the same numbers, bit for
+//! bit, in both.
 //!
 //! The dynamic stiffness K - omega^2 M + i omega C does not depend on speed, and the receptance
-//! is linear in the two wheel inputs: [`FrequencyModel`] solves once per frequency for a unit
-//! front and a unit rear input (one LU, two right-hand sides), and each speed only combines them,
-//! H = H_front + e^(-i omega T) H_rear, and weighs them with its road input S_u. Every RMS is the
-//! sqrt of the trapezoid integral over the covered grid points (the whole grid on a model road,
-//! the measured PSD's resolved bins times V on a profile: never extrapolated).
+//! is linear in the wheel inputs: [`FrequencyModel`] solves once per frequency for a unit input
+//! at each wheel (one LU, one right-hand side per wheel). A speed only sets each wheel's delay
+//! e^(-i omega d_w / V) and the road's spectral matrix between the wheel paths at n = f/V
+//! (§1.14), factored as S = sum_k s_k e_k e_k^H (LDL^H over the road's lines: one line for one
+//! wheel path, left and right for two measured tracks, one per lateral wheel position on an
+//! isotropic model road). Each component drives the wheels with e_k(line) e^(-i omega d_w / V)
+//! and each output's PSD is sum_k s_k |H_r . u_k|^2 (real, >= 0). Every RMS is the sqrt of the
+//! trapezoid integral over the covered grid points (the whole grid on a model road, the measured
+//! PSD's resolved bins times V on a profile: never extrapolated).
 
+use super::coherence;
 use super::comfort::{ComfortFigures, WE, WK};
-use super::halfcar::HalfCar;
 use super::psd::{RoadPsd, N0_CPM};
-use super::response::{interpolate_within, resolved_bins, Road};
-use super::roadholding::{static_loads_n, AxleLoad, SuspensionTravel, TyreLoad};
-use nalgebra::{Matrix4, Matrix4x2};
+use super::response::{interpolate_within, resolved_bins, Road, TwoTracks};
+use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
+use super::vehicle::{Kind, System, Track};
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// What one frequency contributes, whatever the speed.
-#[derive(Debug, Clone, Copy)]
-struct Point {
-    f_hz: f64,
-    omega: f64,
-    /// Receptance [z_b, theta, z_f, z_r] to a unit front input, the rear wheel still.
-    front: [Complex64; 4],
-    /// Receptance to a unit rear input, the front wheel still.
-    rear: [Complex64; 4],
-    /// |Wk|^2 and |We|^2.
-    wk2: f64,
-    we2: f64,
-    /// Tyre impedances k_t + i omega c_t, front and rear.
-    tyre_front: Complex64,
-    tyre_rear: Complex64,
-}
+/// Most lines (distinct wheel paths or lateral positions) a road can drive.
+pub const MAX_LINES: usize = 10;
 
 /// The speed-independent half of the ride response of one vehicle on one frequency grid.
 #[derive(Debug, Clone)]
 pub struct FrequencyModel {
-    points: Vec<Point>,
-    wheelbase_m: f64,
-    a_m: f64,
-    b_m: f64,
-    static_loads_n: (f64, f64),
+    system: System,
+    freqs: Vec<f64>,
+    /// Receptance of every DOF to a unit input at each wheel: point p, wheel w, DOF j at
+    /// `h[(p * wheels + w) * n + j]`.
+    h: Vec<Complex64>,
+    /// Tyre impedances k_t + i omega c_t: point p, wheel w at `tyre[p * wheels + w]`.
+    tyre: Vec<Complex64>,
+    /// |Wk|^2 and |We|^2 per point.
+    wk2: Vec<f64>,
+    we2: Vec<f64>,
 }
 
 impl FrequencyModel {
-    /// Solve the half-car at every frequency of `freqs` (Hz) for unit front and rear inputs.
-    /// A singular dynamic stiffness (an undamped resonance hit exactly) gives NaN, never a panic.
-    pub fn new(v: &HalfCar, freqs: &[f64]) -> Self {
-        let (m, c, k) = (v.mass(), v.damping(), v.stiffness());
-        let points = freqs
-            .iter()
-            .map(|&f_hz| {
-                let omega = 2.0 * PI * f_hz;
-                let a = Matrix4::<Complex64>::from_fn(|i, j| {
-                    Complex64::new(k[i][j] - omega * omega * m[i][j], omega * c[i][j])
-                });
-                let tyre_front = Complex64::new(
-                    v.front.tyre_stiffness_n_m,
-                    omega * v.front.tyre_damping_n_s_m,
-                );
-                let tyre_rear =
-                    Complex64::new(v.rear.tyre_stiffness_n_m, omega * v.rear.tyre_damping_n_s_m);
-                let mut rhs = Matrix4x2::<Complex64>::zeros();
-                rhs[(2, 0)] = tyre_front;
-                rhs[(3, 1)] = tyre_rear;
-                let h = a
-                    .lu()
-                    .solve(&rhs)
-                    .unwrap_or_else(|| Matrix4x2::repeat(Complex64::new(f64::NAN, f64::NAN)));
-                Point {
-                    f_hz,
-                    omega,
-                    front: std::array::from_fn(|i| h[(i, 0)]),
-                    rear: std::array::from_fn(|i| h[(i, 1)]),
-                    wk2: WK.at(f_hz).norm_sqr(),
-                    we2: WE.at(f_hz).norm_sqr(),
-                    tyre_front,
-                    tyre_rear,
-                }
-            })
-            .collect();
+    /// Solve the system at every frequency of `freqs` (Hz) for a unit input at each wheel. A
+    /// singular dynamic stiffness (an undamped resonance hit exactly) gives NaN, never a panic.
+    pub fn new(system: System, freqs: &[f64]) -> Self {
+        let n = system.n();
+        let wheels = system.wheels.len();
+        let mut h = Vec::with_capacity(freqs.len() * wheels * n);
+        let mut tyre = Vec::with_capacity(freqs.len() * wheels);
+        for &f_hz in freqs {
+            let omega = 2.0 * PI * f_hz;
+            let a = DMatrix::<Complex64>::from_fn(n, n, |i, j| {
+                let k = system.stiffness[(i, j)];
+                let k = if i == j {
+                    k - omega * omega * system.mass[i]
+                } else {
+                    k
+                };
+                Complex64::new(k, omega * system.damping[(i, j)])
+            });
+            let mut rhs = DMatrix::<Complex64>::zeros(n, wheels);
+            for (w, wheel) in system.wheels.iter().enumerate() {
+                let z = Complex64::new(wheel.tyre_stiffness_n_m, omega * wheel.tyre_damping_n_s_m);
+                rhs[(wheel.dof, w)] = z;
+                tyre.push(z);
+            }
+            let x = a
+                .lu()
+                .solve(&rhs)
+                .unwrap_or_else(|| DMatrix::repeat(n, wheels, Complex64::new(f64::NAN, f64::NAN)));
+            for w in 0..wheels {
+                h.extend((0..n).map(|j| x[(j, w)]));
+            }
+        }
         Self {
-            points,
-            wheelbase_m: v.wheelbase_m(),
-            a_m: v.cg_to_front_axle_m,
-            b_m: v.cg_to_rear_axle_m,
-            static_loads_n: static_loads_n(v),
+            wk2: freqs.iter().map(|&f| WK.at(f).norm_sqr()).collect(),
+            we2: freqs.iter().map(|&f| WE.at(f).norm_sqr()).collect(),
+            system,
+            freqs: freqs.to_vec(),
+            h,
+            tyre,
         }
     }
 
-    /// The wheelbase L = a + b (m).
+    /// The system the model solves.
+    pub fn system(&self) -> &System {
+        &self.system
+    }
+
+    /// Front axle to rear axle (m).
     pub fn wheelbase_m(&self) -> f64 {
-        self.wheelbase_m
+        self.system.wheelbase_m
     }
 
     /// The grid's frequencies (Hz).
     pub fn frequencies(&self) -> impl Iterator<Item = f64> + '_ {
-        self.points.iter().map(|p| p.f_hz)
+        self.freqs.iter().copied()
     }
 }
 
 /// The response at one grid point for one speed.
 #[derive(Debug, Clone, Copy)]
 pub struct PointResponse {
-    /// Vertical inertance I_z at the CG ((m/s^2)/m).
+    /// Heave inertance I_z at the CG for the in-phase unit input ((m/s^2)/m).
     pub vertical_inertance: Complex64,
-    /// Pitch inertance I_theta ((rad/s^2)/m).
+    /// Pitch inertance I_theta for the in-phase unit input ((rad/s^2)/m).
     pub pitch_inertance: Complex64,
-    /// S_u (m^2/Hz), `None` where the road does not say.
+    /// Roll inertance for the anti-phase unit input (left +1, right -1) ((rad/s^2)/m), where
+    /// the model rolls.
+    pub roll_inertance: Option<Complex64>,
+    /// S_u (m^2/Hz; the mean of the two tracks' on two tracks), `None` where the road does not say.
     pub road_input: Option<f64>,
+    /// The acceleration PSDs on the road: heave ((m/s^2)^2/Hz), pitch and roll ((rad/s^2)^2/Hz).
+    pub vertical_psd: Option<f64>,
+    pub pitch_psd: Option<f64>,
+    pub roll_psd: Option<f64>,
 }
 
 /// The figures of one speed; every RMS `None` without a road or with fewer than two covered points.
@@ -118,109 +124,409 @@ pub struct SpeedFigures {
     pub covered_band_hz: Option<[f64; 2]>,
     pub vertical_acceleration_rms_m_s2: Option<f64>,
     pub pitch_acceleration_rms_rad_s2: Option<f64>,
+    /// Where the model rolls.
+    pub roll_acceleration_rms_rad_s2: Option<f64>,
     pub comfort: Option<ComfortFigures>,
     pub tyre_load: Option<TyreLoad>,
     pub suspension_travel_rms_m: Option<SuspensionTravel>,
 }
 
-/// A road ready to be read at many (speed, frequency) pairs: a measured PSD's resolved bins found once.
+/// A road ready to be read at many (speed, frequency) pairs by one vehicle: a measured PSD's
+/// resolved bins found once, each wheel given its line.
+#[derive(Debug, Clone)]
+pub struct RoadInput<'a> {
+    kind: InputKind<'a>,
+    /// Each wheel's line.
+    line_of_wheel: Vec<usize>,
+    /// The lateral position of each line (m), for the model road's coherence.
+    line_y: Vec<f64>,
+}
+
 #[derive(Debug, Clone, Copy)]
-pub enum RoadInput<'a> {
+enum InputKind<'a> {
     None,
     Model { gd_n0_m3: f64, waviness: f64 },
     Measured(&'a RoadPsd, Option<(usize, usize)>),
+    Pair(&'a TwoTracks, Option<(usize, usize)>),
+}
+
+/// The road's spectral matrix at one (speed, frequency), factored: component k has weight
+/// `weight[k]` (m^2/Hz) and coefficient `coef[k][line]` on each line (`None`: exactly 1).
+#[derive(Debug, Clone, Copy)]
+struct Components {
+    count: usize,
+    weight: [f64; MAX_LINES],
+    coef: [[Option<Complex64>; MAX_LINES]; MAX_LINES],
 }
 
 impl<'a> RoadInput<'a> {
-    pub fn new(road: &Road<'a>) -> Self {
-        match *road {
-            Road::None => RoadInput::None,
-            Road::Model { gd_n0_m3, waviness } => RoadInput::Model { gd_n0_m3, waviness },
-            Road::Measured(psd) => RoadInput::Measured(psd, resolved_bins(psd)),
+    /// `road` as `system`'s wheels see it: a half-car, or any vehicle on one measured track, has
+    /// one line; two measured tracks give the left and the right line; an isotropic model road
+    /// gives a line per lateral wheel position.
+    pub fn new(road: &Road<'a>, system: &System) -> Self {
+        let kind = match *road {
+            Road::None => InputKind::None,
+            Road::Model { gd_n0_m3, waviness } => InputKind::Model { gd_n0_m3, waviness },
+            Road::Measured(psd) => InputKind::Measured(psd, resolved_bins(psd)),
+            Road::TwoTracks(t) => InputKind::Pair(t, resolved_bins(&t.left)),
+        };
+        let wheels = system.wheels.len();
+        let (line_of_wheel, line_y) = match kind {
+            InputKind::Pair(..) => (
+                system
+                    .wheels
+                    .iter()
+                    .map(|w| usize::from(w.track == Track::Right))
+                    .collect(),
+                vec![0.0, 0.0],
+            ),
+            InputKind::Model { .. } if system.kind == Kind::Axles => {
+                let mut ys: Vec<f64> = Vec::new();
+                let of: Vec<usize> = system
+                    .wheels
+                    .iter()
+                    .map(|w| match ys.iter().position(|&y| y == w.y_m) {
+                        Some(i) => i,
+                        None => {
+                            ys.push(w.y_m);
+                            ys.len() - 1
+                        }
+                    })
+                    .collect();
+                (of, ys)
+            }
+            _ => (vec![0; wheels], vec![0.0]),
+        };
+        Self {
+            kind,
+            line_of_wheel,
+            line_y,
         }
     }
 
-    /// S_u(f) = G_d(f/V)/V at speed V (m/s), `None` where the road does not say.
-    pub fn at(&self, speed_mps: f64, f_hz: f64) -> Option<f64> {
+    /// Whether there is no road.
+    pub fn is_none(&self) -> bool {
+        matches!(self.kind, InputKind::None)
+    }
+
+    /// The reported S_u(f) at speed V (m/s) and the factored spectral matrix, `None` where the
+    /// road does not say.
+    fn at(&self, speed_mps: f64, f_hz: f64) -> Option<(f64, Components)> {
         let n = f_hz / speed_mps;
-        match *self {
-            RoadInput::None => None,
-            RoadInput::Model { gd_n0_m3, waviness } => {
-                Some(gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps)
+        let lines = self.line_y.len();
+        let mut c = Components {
+            count: 1,
+            weight: [0.0; MAX_LINES],
+            coef: [[None; MAX_LINES]; MAX_LINES],
+        };
+        match self.kind {
+            InputKind::None => None,
+            InputKind::Model { gd_n0_m3, waviness } => {
+                let su = gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps;
+                if lines == 1 {
+                    c.weight[0] = su;
+                    return Some((su, c));
+                }
+                let nu = 0.5 * waviness;
+                let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
+                for i in 0..lines {
+                    for j in 0..lines {
+                        let b = (self.line_y[i] - self.line_y[j]).abs();
+                        s[i][j] = Complex64::from(su * coherence::isotropic(nu, 2.0 * PI * n * b));
+                    }
+                }
+                ldl(&s, lines, &mut c);
+                Some((su, c))
             }
-            RoadInput::Measured(psd, bins) => {
-                bins.and_then(|b| interpolate_within(psd, b, n).map(|g| g / speed_mps))
+            InputKind::Measured(psd, bins) => {
+                let su = bins.and_then(|b| interpolate_within(psd, b, n).map(|g| g / speed_mps))?;
+                c.weight[0] = su;
+                Some((su, c))
+            }
+            InputKind::Pair(t, bins) => {
+                let (gl, gr, coh) = t.at(bins?, n)?;
+                let (gl, gr) = (gl / speed_mps, gr / speed_mps);
+                let cross = coh * (gl * gr).sqrt();
+                let s = {
+                    let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
+                    s[0][0] = gl.into();
+                    s[1][1] = gr.into();
+                    s[0][1] = cross;
+                    s[1][0] = cross.conj();
+                    s
+                };
+                ldl(&s, 2, &mut c);
+                Some((0.5 * (gl + gr), c))
             }
         }
     }
 }
 
-/// The integrands, in the order the figures are built from them.
-const VERTICAL: usize = 0;
-const PITCH: usize = 1;
-const WEIGHTED_SEAT: usize = 2;
-const WEIGHTED_PITCH: usize = 3;
-const FORCE_FRONT: usize = 4;
-const FORCE_REAR: usize = 5;
-const TRAVEL_FRONT: usize = 6;
-const TRAVEL_REAR: usize = 7;
-const INTEGRANDS: usize = 8;
+/// S = L D L^H over `lines` lines (S Hermitian, positive semi-definite): component k is column k
+/// of L (unit on its own line, `None` there) with weight D_k. A pivot that rounding takes to zero
+/// or below (a line fully coherent with the lines before it) is a component of weight 0.
+fn ldl(s: &[[Complex64; MAX_LINES]; MAX_LINES], lines: usize, c: &mut Components) {
+    let mut l = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
+    let mut d = [0.0f64; MAX_LINES];
+    for j in 0..lines {
+        let mut dj = s[j][j].re;
+        for k in 0..j {
+            dj -= l[j][k].norm_sqr() * d[k];
+        }
+        let tiny = 1e-12 * s[j][j].re.abs();
+        d[j] = if dj > tiny { dj } else { 0.0 };
+        l[j][j] = Complex64::ONE;
+        for i in j + 1..lines {
+            if d[j] == 0.0 {
+                l[i][j] = Complex64::ZERO;
+                continue;
+            }
+            let mut x = s[i][j];
+            for k in 0..j {
+                x -= l[i][k] * l[j][k].conj() * d[k];
+            }
+            l[i][j] = x / d[j];
+        }
+    }
+    c.count = lines;
+    for k in 0..lines {
+        c.weight[k] = d[k];
+        for (line, coef) in c.coef[k].iter_mut().enumerate().take(lines) {
+            *coef = match line.cmp(&k) {
+                std::cmp::Ordering::Less => Some(Complex64::ZERO),
+                std::cmp::Ordering::Equal => None,
+                std::cmp::Ordering::Greater => Some(l[line][k]),
+            };
+        }
+    }
+}
 
-/// The figures at `speed_kmh` with the seat `seat_x_m` ahead of the CG, calling `each` with the
-/// response at every grid point in order (the listed speeds keep the spectra; a sweep ignores them).
+/// `x * c`, or `x` itself where `c` is exactly one (`None`), so a one-line road adds no rounding.
+#[inline]
+fn times(x: Complex64, c: Option<Complex64>) -> Complex64 {
+    match c {
+        None => x,
+        Some(c) => x * c,
+    }
+}
+
+/// Where each integrand sits in the per-point array: three body RMS values, three weighted, then
+/// one tyre force and one travel per wheel.
+struct Layout {
+    wheels: usize,
+}
+
+impl Layout {
+    const VERTICAL: usize = 0;
+    const PITCH: usize = 1;
+    const ROLL: usize = 2;
+    const WEIGHTED_SEAT: usize = 3;
+    const WEIGHTED_PITCH: usize = 4;
+    const WEIGHTED_ROLL: usize = 5;
+    fn force(&self, w: usize) -> usize {
+        6 + w
+    }
+    fn travel(&self, w: usize) -> usize {
+        6 + self.wheels + w
+    }
+    fn len(&self) -> usize {
+        6 + 2 * self.wheels
+    }
+}
+
+/// The seat point of the comfort figures: ahead of the CG and to its left (m).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Seat {
+    pub x_m: f64,
+    pub y_m: f64,
+}
+
+/// The figures at `speed_kmh` with the seat at `seat`, calling `each` with the response at every
+/// grid point in order (the listed speeds keep the spectra; a sweep passes `spectra = false` and
+/// ignores them).
 pub fn speed_figures(
     model: &FrequencyModel,
     road: &RoadInput,
     speed_kmh: f64,
-    seat_x_m: f64,
+    seat: Seat,
+    spectra: bool,
     mut each: impl FnMut(&PointResponse),
 ) -> SpeedFigures {
+    let system = &model.system;
+    let n = system.n();
+    let wheels = system.wheels.len();
+    let roll = system.roll;
+    let layout = Layout { wheels };
     let speed_mps = speed_kmh / 3.6;
-    let delay = model.wheelbase_m / speed_mps;
-    let (a, b) = (model.a_m, model.b_m);
-    let mut area = [0.0; INTEGRANDS];
-    let mut previous: Option<(f64, [f64; INTEGRANDS])> = None;
+    // Each wheel's delay d_w / V, the phases shared by wheels at the same distance (an axle's).
+    let delays: Vec<f64> = system
+        .wheels
+        .iter()
+        .map(|w| w.behind_front_m / speed_mps)
+        .collect();
+    let mut area = vec![0.0; layout.len()];
+    let mut g = vec![0.0; layout.len()];
+    let mut previous: Option<(f64, Vec<f64>)> = None;
     let (mut first, mut last, mut covered) = (f64::NAN, f64::NAN, 0usize);
-    for p in &model.points {
-        let rear_input = Complex64::from_polar(1.0, -p.omega * delay);
-        let h: [Complex64; 4] = std::array::from_fn(|i| p.front[i] + rear_input * p.rear[i]);
-        let w2 = p.omega * p.omega;
-        let (iz, ith) = (h[0] * -w2, h[1] * -w2);
-        let su = road.at(speed_mps, p.f_hz);
-        each(&PointResponse {
-            vertical_inertance: iz,
-            pitch_inertance: ith,
-            road_input: su,
+    let mut phase: Vec<Option<Complex64>> = vec![None; wheels];
+    let mut inputs: Vec<Option<Complex64>> = vec![None; wheels];
+    let mut r = vec![Complex64::ZERO; n];
+    let mut in_phase = vec![Complex64::ZERO; n];
+    for (p, &f_hz) in model.freqs.iter().enumerate() {
+        let omega = 2.0 * PI * f_hz;
+        let w2 = omega * omega;
+        for w in 0..wheels {
+            phase[w] = if system.wheels[w].behind_front_m == 0.0 {
+                None
+            } else if w > 0 && delays[w] == delays[w - 1] {
+                phase[w - 1]
+            } else {
+                Some(Complex64::from_polar(1.0, -omega * delays[w]))
+            };
+        }
+        let h = &model.h[p * wheels * n..(p + 1) * wheels * n];
+        let tyre = &model.tyre[p * wheels..(p + 1) * wheels];
+        // The receptance of every DOF to the wheels driven by `inputs`, into `out`.
+        let combine = |inputs: &[Option<Complex64>], out: &mut [Complex64]| {
+            let mut started = false;
+            for (w, u) in inputs.iter().enumerate() {
+                let col = &h[w * n..(w + 1) * n];
+                match (*u, started) {
+                    (Some(u), _) if u == Complex64::ZERO => continue,
+                    (None, false) => out.copy_from_slice(col),
+                    (Some(u), false) => out.iter_mut().zip(col).for_each(|(o, c)| *o = u * c),
+                    (None, true) => out.iter_mut().zip(col).for_each(|(o, c)| *o += c),
+                    (Some(u), true) => out.iter_mut().zip(col).for_each(|(o, c)| *o += u * c),
+                }
+                started = true;
+            }
+            if !started {
+                out.fill(Complex64::ZERO);
+            }
+        };
+        let road_here = road.at(speed_mps, f_hz);
+        let single_line = road.line_y.len() == 1;
+        // The in-phase unit input: the inertance, and the one road component of a one-line road.
+        if spectra || single_line {
+            combine(&phase, &mut in_phase);
+        }
+        let (iz, ith) = (in_phase[0] * -w2, in_phase[1] * -w2);
+        let roll_inertance = (spectra && roll).then(|| {
+            for (w, u) in inputs.iter_mut().enumerate() {
+                let sign = if system.wheels[w].track == Track::Right {
+                    -1.0
+                } else {
+                    1.0
+                };
+                *u = Some(phase[w].unwrap_or(Complex64::ONE) * sign);
+            }
+            combine(&inputs, &mut r);
+            r[2] * -w2
         });
-        let Some(s) = su else {
+        let Some((su, comps)) = road_here else {
+            if spectra {
+                each(&PointResponse {
+                    vertical_inertance: iz,
+                    pitch_inertance: ith,
+                    roll_inertance,
+                    road_input: None,
+                    vertical_psd: None,
+                    pitch_psd: None,
+                    roll_psd: None,
+                });
+            }
             previous = None;
             continue;
         };
-        let mut g = [0.0; INTEGRANDS];
-        g[VERTICAL] = iz.norm_sqr() * s;
-        g[PITCH] = ith.norm_sqr() * s;
-        g[WEIGHTED_SEAT] = p.wk2 * (iz + ith * seat_x_m).norm_sqr() * s;
-        g[WEIGHTED_PITCH] = p.we2 * ith.norm_sqr() * s;
-        g[FORCE_FRONT] = (p.tyre_front * (1.0 - h[2])).norm_sqr() * s;
-        g[FORCE_REAR] = (p.tyre_rear * (rear_input - h[3])).norm_sqr() * s;
-        g[TRAVEL_FRONT] = (h[0] + h[1] * a - h[2]).norm_sqr() * s;
-        g[TRAVEL_REAR] = (h[0] - h[1] * b - h[3]).norm_sqr() * s;
-        if let Some((f0, g0)) = previous {
-            for ((area, g0), g) in area.iter_mut().zip(g0).zip(g) {
-                *area += 0.5 * (p.f_hz - f0) * (g0 + g);
+        g.fill(0.0);
+        for k in 0..comps.count {
+            let s = comps.weight[k];
+            if s == 0.0 {
+                continue;
+            }
+            let response: &[Complex64] = if single_line {
+                &in_phase
+            } else {
+                for w in 0..wheels {
+                    let c = comps.coef[k][road.line_of_wheel[w]];
+                    inputs[w] = match (phase[w], c) {
+                        (None, c) => c,
+                        (Some(ph), c) => Some(times(ph, c)),
+                    };
+                }
+                combine(&inputs, &mut r);
+                &r
+            };
+            let az = response[0] * -w2;
+            let ath = response[1] * -w2;
+            g[Layout::VERTICAL] += az.norm_sqr() * s;
+            g[Layout::PITCH] += ath.norm_sqr() * s;
+            let mut seat_acc = az + ath * seat.x_m;
+            if roll {
+                let aph = response[2] * -w2;
+                g[Layout::ROLL] += aph.norm_sqr() * s;
+                g[Layout::WEIGHTED_ROLL] += model.we2[p] * aph.norm_sqr() * s;
+                if seat.y_m != 0.0 {
+                    seat_acc += aph * seat.y_m;
+                }
+            }
+            g[Layout::WEIGHTED_SEAT] += model.wk2[p] * seat_acc.norm_sqr() * s;
+            g[Layout::WEIGHTED_PITCH] += model.we2[p] * ath.norm_sqr() * s;
+            for (w, wheel) in system.wheels.iter().enumerate() {
+                let u = if single_line { phase[w] } else { inputs[w] };
+                let zu = response[wheel.dof];
+                let relative = match u {
+                    None => 1.0 - zu,
+                    Some(u) => u - zu,
+                };
+                g[layout.force(w)] += (tyre[w] * relative).norm_sqr() * s;
+                let mut travel = Complex64::ZERO;
+                for (i, &(dof, coef)) in wheel.travel.iter().enumerate() {
+                    travel = if i == 0 {
+                        response[dof] * coef
+                    } else if coef == -1.0 {
+                        travel - response[dof]
+                    } else {
+                        travel + response[dof] * coef
+                    };
+                }
+                g[layout.travel(w)] += travel.norm_sqr() * s;
+            }
+        }
+        if spectra {
+            each(&PointResponse {
+                vertical_inertance: iz,
+                pitch_inertance: ith,
+                roll_inertance,
+                road_input: Some(su),
+                vertical_psd: Some(g[Layout::VERTICAL]),
+                pitch_psd: Some(g[Layout::PITCH]),
+                roll_psd: roll.then_some(g[Layout::ROLL]),
+            });
+        }
+        if let Some((f0, g0)) = &previous {
+            for ((area, g0), g) in area.iter_mut().zip(g0).zip(&g) {
+                *area += 0.5 * (f_hz - f0) * (g0 + g);
             }
         }
         if covered == 0 {
-            first = p.f_hz;
+            first = f_hz;
         }
-        last = p.f_hz;
+        last = f_hz;
         covered += 1;
-        previous = Some((p.f_hz, g));
+        match &mut previous {
+            Some((f0, g0)) => {
+                *f0 = f_hz;
+                g0.copy_from_slice(&g);
+            }
+            None => previous = Some((f_hz, g.clone())),
+        }
     }
     let mut out = SpeedFigures {
         covered_band_hz: (covered > 0).then_some([first, last]),
         vertical_acceleration_rms_m_s2: None,
         pitch_acceleration_rms_rad_s2: None,
+        roll_acceleration_rms_rad_s2: None,
         comfort: None,
         tyre_load: None,
         suspension_travel_rms_m: None,
@@ -228,22 +534,48 @@ pub fn speed_figures(
     if covered < 2 {
         return out;
     }
-    let rms = area.map(f64::sqrt);
-    let (w_front, w_rear) = model.static_loads_n;
-    out.vertical_acceleration_rms_m_s2 = Some(rms[VERTICAL]);
-    out.pitch_acceleration_rms_rad_s2 = Some(rms[PITCH]);
-    out.comfort = Some(ComfortFigures::new(
-        seat_x_m,
-        rms[WEIGHTED_SEAT],
-        rms[WEIGHTED_PITCH],
+    let rms: Vec<f64> = area.iter().map(|a| a.sqrt()).collect();
+    out.vertical_acceleration_rms_m_s2 = Some(rms[Layout::VERTICAL]);
+    out.pitch_acceleration_rms_rad_s2 = Some(rms[Layout::PITCH]);
+    let axles = system.kind == Kind::Axles;
+    if roll {
+        out.roll_acceleration_rms_rad_s2 = Some(rms[Layout::ROLL]);
+    }
+    out.comfort = Some(if roll {
+        ComfortFigures::with_roll(
+            seat,
+            rms[Layout::WEIGHTED_SEAT],
+            rms[Layout::WEIGHTED_PITCH],
+            rms[Layout::WEIGHTED_ROLL],
+        )
+    } else {
+        ComfortFigures::new(
+            seat.x_m,
+            rms[Layout::WEIGHTED_SEAT],
+            rms[Layout::WEIGHTED_PITCH],
+        )
+    });
+    out.tyre_load = Some(TyreLoad(
+        system
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(w, wheel)| {
+                let load = AxleLoad::new(rms[layout.force(w)], wheel.static_load_n);
+                (
+                    wheel.name.clone(),
+                    if axles { load.with_road_stress() } else { load },
+                )
+            })
+            .collect(),
     ));
-    out.tyre_load = Some(TyreLoad {
-        front: AxleLoad::new(rms[FORCE_FRONT], w_front),
-        rear: AxleLoad::new(rms[FORCE_REAR], w_rear),
-    });
-    out.suspension_travel_rms_m = Some(SuspensionTravel {
-        front: rms[TRAVEL_FRONT],
-        rear: rms[TRAVEL_REAR],
-    });
+    out.suspension_travel_rms_m = Some(SuspensionTravel(
+        system
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(w, wheel)| (wheel.name.clone(), rms[layout.travel(w)]))
+            .collect(),
+    ));
     out
 }

@@ -8,9 +8,14 @@
 //! rule; the dynamic load coefficient DLC = sigma_F / W, and with a Gaussian tyre force the
 //! probability that a wheel leaves the road (its total load below zero) is Phi(-1/DLC).
 
-use super::halfcar::Vehicle;
+use super::vehicle::Vehicle;
+use serde::ser::SerializeMap;
 use serde::Serialize;
+use std::borrow::Cow;
 use std::f64::consts::SQRT_2;
+use utoipa::openapi::schema::{AdditionalProperties, ObjectBuilder, Type};
+use utoipa::openapi::{Ref, RefOr, Schema};
+use utoipa::PartialSchema;
 use utoipa::ToSchema;
 
 /// Standard gravity (m/s^2), ISO 80000-3.
@@ -47,6 +52,10 @@ pub struct AxleLoad {
     pub dlc: f64,
     /// Phi(-1/DLC): the share of time the wheel would leave the road (Gaussian tyre force).
     pub contact_loss_probability: f64,
+    /// E[(F/W)^4] = 1 + 6 DLC^2 + 3 DLC^4: the fourth-power road stress of the wheel relative
+    /// to its static load alone (Gaussian load); vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub road_stress_factor: Option<f64>,
 }
 
 impl AxleLoad {
@@ -58,22 +67,138 @@ impl AxleLoad {
             static_load_n,
             dlc,
             contact_loss_probability: contact_loss_probability(dlc),
+            road_stress_factor: None,
+        }
+    }
+
+    /// The figures with the road stress factor.
+    pub fn with_road_stress(self) -> Self {
+        Self {
+            road_stress_factor: Some(road_stress_factor(self.dlc)),
+            ..self
         }
     }
 }
 
-/// The tyre load of both axles (JSON `tyre_load`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-pub struct TyreLoad {
-    pub front: AxleLoad,
-    pub rear: AxleLoad,
+/// E[(F/W)^4] for a Gaussian tyre force F of mean W and RMS DLC W: 1 + 6 DLC^2 + 3 DLC^4 (the
+/// fourth moment of a normal variable about zero over W^4), the fourth-power law's stress factor.
+pub fn road_stress_factor(dlc: f64) -> f64 {
+    let d2 = dlc * dlc;
+    1.0 + 6.0 * d2 + 3.0 * d2 * d2
 }
 
-/// The RMS suspension travel of both axles (m; JSON `suspension_travel_rms_m`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-pub struct SuspensionTravel {
-    pub front: f64,
-    pub rear: f64,
+/// The tyre load of every wheel (JSON `tyre_load`), in wheel order: `front`, `rear` for the
+/// half-car, `axle_1_left`, `axle_1_right`, ... for a vehicle on axles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TyreLoad(pub Vec<(String, AxleLoad)>);
+
+/// The RMS suspension travel of every wheel (m; JSON `suspension_travel_rms_m`), in wheel order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuspensionTravel(pub Vec<(String, f64)>);
+
+/// A wheel-keyed JSON object in wheel order.
+fn serialize_wheels<S: serde::Serializer, T: Serialize>(
+    s: S,
+    items: &[(String, T)],
+) -> Result<S::Ok, S::Error> {
+    let mut map = s.serialize_map(Some(items.len()))?;
+    for (name, v) in items {
+        map.serialize_entry(name, v)?;
+    }
+    map.end()
+}
+
+impl TyreLoad {
+    /// The wheel named `name`.
+    pub fn get(&self, name: &str) -> Option<&AxleLoad> {
+        self.0.iter().find(|(n, _)| n == name).map(|(_, l)| l)
+    }
+    /// The front axle's load: the half-car's front wheel, or on axles the first axle's wheel
+    /// with the larger DLC.
+    pub fn front(&self) -> &AxleLoad {
+        self.end(true)
+    }
+    /// The rear axle's load: the half-car's rear wheel, or the last axle's wheel with the larger DLC.
+    pub fn rear(&self) -> &AxleLoad {
+        self.end(false)
+    }
+    fn end(&self, front: bool) -> &AxleLoad {
+        let w = &self.0;
+        if w.len() <= 2 {
+            return &w[if front { 0 } else { w.len() - 1 }].1;
+        }
+        let pair = if front { &w[..2] } else { &w[w.len() - 2..] };
+        if pair[1].1.dlc > pair[0].1.dlc {
+            &pair[1].1
+        } else {
+            &pair[0].1
+        }
+    }
+}
+
+impl SuspensionTravel {
+    /// The wheel named `name`.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.iter().find(|(n, _)| n == name).map(|&(_, t)| t)
+    }
+    pub fn front(&self) -> f64 {
+        self.0[0].1
+    }
+    pub fn rear(&self) -> f64 {
+        self.0[self.0.len() - 1].1
+    }
+}
+
+impl Serialize for TyreLoad {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        serialize_wheels(s, &self.0)
+    }
+}
+
+impl Serialize for SuspensionTravel {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        serialize_wheels(s, &self.0)
+    }
+}
+
+const WHEEL_KEYS: &str = "Keyed by wheel: `front` and `rear` for the half-car; `axle_1_left`, \
+                          `axle_1_right`, `axle_2_left`, ... for a vehicle on axles.";
+
+impl PartialSchema for TyreLoad {
+    fn schema() -> RefOr<Schema> {
+        ObjectBuilder::new()
+            .description(Some(WHEEL_KEYS))
+            .additional_properties(Some(AdditionalProperties::RefOr(RefOr::Ref(
+                Ref::from_schema_name(AxleLoad::name()),
+            ))))
+            .into()
+    }
+}
+
+impl utoipa::ToSchema for TyreLoad {
+    fn name() -> Cow<'static, str> {
+        Cow::Borrowed("TyreLoad")
+    }
+    fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
+        schemas.push((AxleLoad::name().into_owned(), AxleLoad::schema()));
+    }
+}
+
+impl PartialSchema for SuspensionTravel {
+    fn schema() -> RefOr<Schema> {
+        ObjectBuilder::new()
+            .description(Some(WHEEL_KEYS))
+            .additional_properties(Some(AdditionalProperties::RefOr(RefOr::T(Schema::Object(
+                ObjectBuilder::new().schema_type(Type::Number).build(),
+            )))))
+            .into()
+    }
+}
+
+impl utoipa::ToSchema for SuspensionTravel {
+    fn name() -> Cow<'static, str> {
+        Cow::Borrowed("SuspensionTravel")
+    }
 }
 
 #[cfg(test)]

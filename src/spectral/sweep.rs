@@ -6,9 +6,10 @@
 //! figures, bit for bit.
 
 use super::comfort::Comfort;
-use super::halfcar::HalfCar;
 use super::response::{FrequencyGrid, Road, MAX_SPEED_KMH, MIN_SPEED_KMH};
 use super::ride::{self, FrequencyModel, RoadInput, SpeedFigures};
+use super::roadholding::TyreLoad;
+use super::vehicle::Model;
 use super::InvalidInput;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -112,36 +113,48 @@ impl SpeedRange {
 
 /// One row of a sweep (JSON `speed_sweep[]`); a figure is `null` where the road covers fewer
 /// than two grid points at that speed, or without a road.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct SweepRow {
     pub speed_kmh: f64,
     pub vertical_acceleration_rms_m_s2: Option<f64>,
     pub pitch_acceleration_rms_rad_s2: Option<f64>,
+    /// Vehicles on axles only (rad/s^2).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<f64>)]
+    pub roll_acceleration_rms_rad_s2: Option<Option<f64>>,
     /// a_wz at the requested seat point (m/s^2).
     pub weighted_vertical_rms_m_s2: Option<f64>,
     /// a_v (m/s^2).
     pub vibration_total_value_m_s2: Option<f64>,
+    /// The front axle's DLC (on axles, the larger of its two wheels'; the contact-loss
+    /// probabilities are that wheel's).
     pub dlc_front: Option<f64>,
+    /// The rear axle's DLC (on axles, the last axle's larger).
     pub dlc_rear: Option<f64>,
     pub contact_loss_probability_front: Option<f64>,
     pub contact_loss_probability_rear: Option<f64>,
+    /// Per wheel DLC, contact-loss probability and road stress factor; vehicles on axles only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheels: Option<TyreLoad>,
 }
 
 impl SweepRow {
-    /// The compact row of one speed's figures.
-    pub fn new(speed_kmh: f64, f: &SpeedFigures) -> Self {
+    /// The compact row of one speed's figures; `on_axles` adds the roll RMS and the wheels.
+    pub fn new(speed_kmh: f64, f: &SpeedFigures, on_axles: bool) -> Self {
         let comfort = f.comfort.as_ref();
         let load = f.tyre_load.as_ref();
         Self {
             speed_kmh,
             vertical_acceleration_rms_m_s2: f.vertical_acceleration_rms_m_s2,
             pitch_acceleration_rms_rad_s2: f.pitch_acceleration_rms_rad_s2,
+            roll_acceleration_rms_rad_s2: on_axles.then_some(f.roll_acceleration_rms_rad_s2),
             weighted_vertical_rms_m_s2: comfort.map(|c| c.weighted_vertical_rms_m_s2),
             vibration_total_value_m_s2: comfort.map(|c| c.vibration_total_value_m_s2),
-            dlc_front: load.map(|l| l.front.dlc),
-            dlc_rear: load.map(|l| l.rear.dlc),
-            contact_loss_probability_front: load.map(|l| l.front.contact_loss_probability),
-            contact_loss_probability_rear: load.map(|l| l.rear.contact_loss_probability),
+            dlc_front: load.map(|l| l.front().dlc),
+            dlc_rear: load.map(|l| l.rear().dlc),
+            contact_loss_probability_front: load.map(|l| l.front().contact_loss_probability),
+            contact_loss_probability_rear: load.map(|l| l.rear().contact_loss_probability),
+            wheels: if on_axles { f.tyre_load.clone() } else { None },
         }
     }
 }
@@ -153,25 +166,26 @@ pub fn rows(
     speeds: &[f64],
     comfort: &Comfort,
 ) -> Vec<SweepRow> {
-    let input = RoadInput::new(road);
+    let input = RoadInput::new(road, model.system());
+    let on_axles = model.system().roll;
     speeds
         .iter()
         .map(|&s| {
-            let figures = ride::speed_figures(model, &input, s, comfort.seat_x_m(), |_| {});
-            SweepRow::new(s, &figures)
+            let figures = ride::speed_figures(model, &input, s, comfort.seat(), false, |_| {});
+            SweepRow::new(s, &figures, on_axles)
         })
         .collect()
 }
 
 /// The sweep table of `range` (every input is checked when it is made).
 pub fn speed_sweep(
-    v: &HalfCar,
+    v: &Model,
     range: &SpeedRange,
     grid: &FrequencyGrid,
     road: &Road,
     comfort: &Comfort,
 ) -> Vec<SweepRow> {
-    let model = FrequencyModel::new(v, &grid.frequencies());
+    let model = FrequencyModel::new(v.system(), &grid.frequencies());
     rows(&model, road, range.speeds(), comfort)
 }
 

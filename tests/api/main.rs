@@ -4,6 +4,7 @@
 
 mod helpers;
 
+mod axles;
 mod batch;
 mod charts;
 mod comfort;

@@ -11,8 +11,8 @@
 
 #![allow(dead_code)]
 
-use ridespec::spectral::halfcar::{Mode, Phasor, Vehicle};
 use ridespec::spectral::response::{Spectrum, SpeedResponse};
+use ridespec::spectral::vehicle::{Mode, Parameters, Phasor, Vehicle};
 use ridespec::spectral::Report;
 use serde_json::Value;
 
@@ -79,6 +79,35 @@ pub fn check_vehicle(path: &str, v: &Vehicle) -> Check {
     Ok(())
 }
 
+/// Either model's parameters finite.
+pub fn check_parameters(path: &str, v: &Parameters) -> Check {
+    match v {
+        Parameters::HalfCar(v) => check_vehicle(path, v),
+        Parameters::Axles(v) => {
+            all(
+                path,
+                &[v.body_mass_kg, v.pitch_inertia_kg_m2, v.roll_inertia_kg_m2],
+            )?;
+            for (i, a) in v.axles.iter().enumerate() {
+                all(
+                    &format!("{path}.axles[{i}]"),
+                    &[
+                        a.x_m,
+                        a.track_width_m,
+                        a.suspension_stiffness_n_m,
+                        a.suspension_damping_n_s_m,
+                        a.unsprung_mass_kg,
+                        a.tyre_stiffness_n_m,
+                        a.tyre_damping_n_s_m,
+                        a.anti_roll_stiffness_n_m_per_rad,
+                    ],
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
+
 pub fn check_modes(modes: &[Mode]) -> Check {
     for (i, m) in modes.iter().enumerate() {
         let p = format!("modes[{i}]");
@@ -86,10 +115,9 @@ pub fn check_modes(modes: &[Mode]) -> Check {
         finite(&format!("{p}.damped_frequency_hz"), m.damped_frequency_hz)?;
         finite(&format!("{p}.damping_ratio"), m.damping_ratio)?;
         finite(&format!("{p}.residual"), m.residual)?;
-        phasor(&format!("{p}.shape.z_body"), &m.shape.z_body)?;
-        phasor(&format!("{p}.shape.pitch"), &m.shape.pitch)?;
-        phasor(&format!("{p}.shape.z_front_wheel"), &m.shape.z_front_wheel)?;
-        phasor(&format!("{p}.shape.z_rear_wheel"), &m.shape.z_rear_wheel)?;
+        for (dof, x) in &m.shape.0 {
+            phasor(&format!("{p}.shape.{dof}"), x)?;
+        }
     }
     Ok(())
 }
@@ -138,7 +166,7 @@ pub fn check_responses(responses: &[SpeedResponse]) -> Check {
             )?;
         }
         if let Some(l) = &r.tyre_load {
-            for (side, a) in [("front", &l.front), ("rear", &l.rear)] {
+            for (side, a) in &l.0 {
                 all(
                     &format!("{p}.tyre_load.{side}"),
                     &[
@@ -151,7 +179,8 @@ pub fn check_responses(responses: &[SpeedResponse]) -> Check {
             }
         }
         if let Some(t) = &r.suspension_travel_rms_m {
-            all(&format!("{p}.suspension_travel_rms_m"), &[t.front, t.rear])?;
+            let travel: Vec<f64> = t.0.iter().map(|(_, x)| *x).collect();
+            all(&format!("{p}.suspension_travel_rms_m"), &travel)?;
         }
     }
     Ok(())
@@ -217,7 +246,7 @@ pub fn check_report(r: &Report) -> Check {
         )?;
     }
 
-    check_vehicle("vehicle", &r.vehicle)?;
+    check_parameters("vehicle", &r.vehicle)?;
     check_modes(&r.modes)?;
     check_responses(&r.responses)?;
 

@@ -1,7 +1,17 @@
-//! The half-car's parameters: axles, the vehicle, the presets, and [`HalfCar`], a vehicle whose
-//! parameters have been checked once, which is what the model takes.
+//! The 4-DOF half-car of Barbosa (2011): its parameters, [`HalfCar`] (a vehicle whose parameters
+//! have been checked once, which is what the model takes) and its [`System`].
+//!
+//! DOFs q = [z_b, theta, z_f, z_r]: body bounce at the CG (up +), pitch (front up +), front and
+//! rear unsprung masses. The front body point moves z_b + a theta, the rear z_b - b theta.
+//! With T = 1/2 (m_b z_b'^2 + J theta'^2 + m_f z_f'^2 + m_r z_r'^2) and
+//! V = 1/2 [k_sf (z_b + a theta - z_f)^2 + k_sr (z_b - b theta - z_r)^2 + k_tf (z_f - u_f)^2 +
+//! k_tr (z_r - u_r)^2] (the dissipation function likewise), Lagrange gives
+//! `M q'' + C q' + K q = f(u, u')`. The paper's eqs. 5-9 mix b and c and flip a pitch sign; this
+//! module does not use them.
 
-use super::InvalidInput;
+use super::system::{Assembly, Kind, System, Track, Wheel};
+use crate::spectral::roadholding::static_loads_n;
+use crate::spectral::InvalidInput;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -37,19 +47,8 @@ pub struct Vehicle {
     pub rear: Axle,
 }
 
-/// A named vehicle.
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
-pub struct Preset {
-    pub name: &'static str,
-    pub description: &'static str,
-    pub vehicle: Vehicle,
-}
-
-/// The default vehicle's preset name.
-pub const DEFAULT_PRESET: &str = "barbosa-2011";
-
-/// The presets; the first is the default.
-pub fn presets() -> Vec<Preset> {
+/// Barbosa (2011) Table 1's passenger car, the default vehicle (preset `barbosa-2011`).
+pub fn barbosa_2011() -> Vehicle {
     let axle = Axle {
         suspension_stiffness_n_m: 18_250.0,
         suspension_damping_n_s_m: 912.5,
@@ -57,39 +56,25 @@ pub fn presets() -> Vec<Preset> {
         tyre_stiffness_n_m: 150_000.0,
         tyre_damping_n_s_m: 0.0,
     };
-    vec![Preset {
-        name: DEFAULT_PRESET,
-        description:
-            "Barbosa (2011) Table 1 passenger car; a = 1.0 m, b = 1.4 m (L = 2.4 m), the split \
-                      that reproduces the paper's Tables 2 and 3",
-        vehicle: Vehicle {
-            body_mass_kg: 750.0,
-            pitch_inertia_kg_m2: 360.0,
-            cg_to_front_axle_m: 1.0,
-            cg_to_rear_axle_m: 1.4,
-            front: axle,
-            rear: axle,
-        },
-    }]
-}
-
-/// A preset's vehicle by name.
-pub fn preset(name: &str) -> Option<Vehicle> {
-    presets()
-        .into_iter()
-        .find(|p| p.name == name)
-        .map(|p| p.vehicle)
+    Vehicle {
+        body_mass_kg: 750.0,
+        pitch_inertia_kg_m2: 360.0,
+        cg_to_front_axle_m: 1.0,
+        cg_to_rear_axle_m: 1.4,
+        front: axle,
+        rear: axle,
+    }
 }
 
 /// The default vehicle (`barbosa-2011`).
 impl Default for Vehicle {
     fn default() -> Self {
-        presets()[0].vehicle
+        barbosa_2011()
     }
 }
 
 /// A vehicle whose every parameter has been checked: the only form of a vehicle the model's
-/// functions ([`modes`](super::halfcar::modes), the responses) take, so none of them checks again.
+/// functions take (through its [`System`]), so none of them checks again.
 ///
 /// It dereferences to its [`Vehicle`] parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,6 +94,69 @@ impl HalfCar {
     /// The parameters.
     pub fn parameters(&self) -> &Vehicle {
         &self.0
+    }
+
+    /// The half-car as a linear system: DOFs [z_body, pitch, z_front_wheel, z_rear_wheel], the
+    /// springs in the order suspension front, rear, tyre front, rear; static loads by the lever
+    /// rule (§1.8).
+    pub fn system(&self) -> System {
+        let v = &self.0;
+        let (a, b) = (v.cg_to_front_axle_m, v.cg_to_rear_axle_m);
+        let mut asm = Assembly::new(4);
+        asm.spring(
+            v.front.suspension_stiffness_n_m,
+            v.front.suspension_damping_n_s_m,
+            &[(0, 1.0), (1, a), (2, -1.0)],
+        );
+        asm.spring(
+            v.rear.suspension_stiffness_n_m,
+            v.rear.suspension_damping_n_s_m,
+            &[(0, 1.0), (1, -b), (3, -1.0)],
+        );
+        asm.spring(
+            v.front.tyre_stiffness_n_m,
+            v.front.tyre_damping_n_s_m,
+            &[(2, 1.0)],
+        );
+        asm.spring(
+            v.rear.tyre_stiffness_n_m,
+            v.rear.tyre_damping_n_s_m,
+            &[(3, 1.0)],
+        );
+        let (w_front, w_rear) = static_loads_n(v);
+        let wheel = |name: &str, x_m: f64, behind: f64, dof: usize, axle: &Axle, load: f64| Wheel {
+            name: name.to_string(),
+            axle: dof - 2,
+            x_m,
+            y_m: 0.0,
+            track: Track::Centre,
+            behind_front_m: behind,
+            dof,
+            tyre_stiffness_n_m: axle.tyre_stiffness_n_m,
+            tyre_damping_n_s_m: axle.tyre_damping_n_s_m,
+            travel: vec![(0, 1.0), (1, x_m), (dof, -1.0)],
+            static_load_n: load,
+        };
+        System {
+            kind: Kind::HalfCar,
+            dofs: ["z_body", "pitch", "z_front_wheel", "z_rear_wheel"]
+                .map(String::from)
+                .to_vec(),
+            mass: vec![
+                v.body_mass_kg,
+                v.pitch_inertia_kg_m2,
+                v.front.unsprung_mass_kg,
+                v.rear.unsprung_mass_kg,
+            ],
+            stiffness: asm.stiffness,
+            damping: asm.damping,
+            wheels: vec![
+                wheel("front", a, 0.0, 2, &v.front, w_front),
+                wheel("rear", -b, v.wheelbase_m(), 3, &v.rear, w_rear),
+            ],
+            roll: false,
+            wheelbase_m: v.wheelbase_m(),
+        }
     }
 }
 
