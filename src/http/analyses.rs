@@ -49,6 +49,14 @@ pub struct AnalysisJson;
 impl utoipa::PartialSchema for AnalysisJson {
     fn schema() -> RefOr<Schema> {
         use utoipa::openapi::schema::{AdditionalProperties, AnyOfBuilder, ObjectBuilder, Type};
+        // Each section's schema is the Report property's own, copied rather than referenced by a
+        // pointer into Report (`#/components/schemas/Report/properties/iri`): a valid JSON
+        // pointer, but client generators (openapi-python-client) resolve only references to
+        // whole components.
+        let report = match Report::schema() {
+            RefOr::T(Schema::Object(report)) => report.properties,
+            _ => unreachable!("Report's schema is an object"),
+        };
         let sections = summary::SECTIONS.iter().fold(
             ObjectBuilder::new()
                 .schema_type(Type::Object)
@@ -58,9 +66,10 @@ impl utoipa::PartialSchema for AnalysisJson {
                 .min_properties(Some(1))
                 .additional_properties(Some(AdditionalProperties::FreeForm(false))),
             |o, name| {
+                let section = report.get(*name).cloned();
                 o.property(
                     *name,
-                    Ref::new(format!("#/components/schemas/Report/properties/{name}")),
+                    section.expect("every section is a property of Report"),
                 )
             },
         );

@@ -4,6 +4,7 @@
 use super::error::Problem;
 use super::state::AppState;
 use super::{analyses, charts, iso8608, ops, vehicle};
+use crate::formats::{Decimal, FieldDelimiter, Missing};
 use crate::spectral::DistanceUnits;
 use std::collections::BTreeMap;
 use utoipa::openapi::{self, ContentBuilder, Ref, RefOr, ResponseBuilder};
@@ -31,8 +32,9 @@ use utoipa_axum::routes;
         (name = "iso8608", description = "ISO 8608 roughness classes"),
         (name = "operations", description = "Health, readiness and metrics")
     ),
-    // `DistanceUnits` is only a query parameter's schema, which no body schema brings in.
-    components(schemas(Problem, DistanceUnits))
+    // Schemas only query parameters name (the upload's units and its CSV dialect), which no body
+    // schema brings in: without them the parameters' `$ref`s would dangle.
+    components(schemas(Problem, DistanceUnits, Decimal, FieldDelimiter, Missing))
 )]
 struct ApiDoc;
 

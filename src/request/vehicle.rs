@@ -52,7 +52,9 @@ impl PartialSchema for VehicleSpec {
         OneOfBuilder::new()
             .item(
                 closed_object()
-                    .title(Some("Preset"))
+                    // Not "Preset": generators name a model after its title, and `Preset` is
+                    // already the component of `GET /v1/vehicle/presets`.
+                    .title(Some("Preset by name"))
                     .property("preset", preset_name_schema())
                     .required("preset"),
             )

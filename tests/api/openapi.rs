@@ -33,3 +33,46 @@ async fn committed_openapi_matches_the_code() {
         assert!(!served["paths"][path].is_null(), "{path} not documented");
     }
 }
+
+/// Every `$ref` of the document (committed and generated alike) points at something in it: a
+/// dangling `#/components/schemas/X` makes validators refuse the document and client generators
+/// stop there.
+#[test]
+fn openapi_has_no_dangling_ref() {
+    fn refs<'a>(value: &'a serde_json::Value, out: &mut Vec<&'a str>) {
+        match value {
+            serde_json::Value::Object(map) => {
+                for (key, v) in map {
+                    match (key.as_str(), v) {
+                        ("$ref", serde_json::Value::String(r)) => out.push(r),
+                        _ => refs(v, out),
+                    }
+                }
+            }
+            serde_json::Value::Array(items) => items.iter().for_each(|v| refs(v, out)),
+            _ => {}
+        }
+    }
+    let generated = serde_json::to_value(ridespec::http::openapi()).unwrap();
+    let committed: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{MANIFEST}/openapi/openapi.json")).unwrap(),
+    )
+    .unwrap();
+    for doc in [&generated, &committed] {
+        let mut found = Vec::new();
+        refs(doc, &mut found);
+        assert!(
+            found.iter().any(|r| r.starts_with("#/components/schemas/")),
+            "no schema reference found: the walk is broken"
+        );
+        let dangling: Vec<&str> = found
+            .into_iter()
+            .filter(|r| {
+                // A local reference is a JSON pointer into the document (RFC 6901).
+                r.strip_prefix('#')
+                    .is_none_or(|pointer| doc.pointer(pointer).is_none())
+            })
+            .collect();
+        assert!(dangling.is_empty(), "dangling $ref: {dangling:?}");
+    }
+}
