@@ -4,10 +4,12 @@
 //! analysis settings (not in a JSON body, not in a multipart `options` part) and are read from the
 //! query string beside [`UploadQuery`](crate::request::UploadQuery).
 //!
-//! Two report fields are computed only when asked (the continuous IRI and the speed sweep): a
-//! table, a chart or a section of them is refused, naming the option to set ([`Needs`]), before
-//! any work.
+//! Two report fields are computed only when asked (the continuous IRI and the speed sweep). A
+//! table, a chart or a section of one, asked for by name, turns it on with its defaults
+//! ([`Needs::imply`]), as if the request had asked for it; only a speed sweep beside a list of
+//! speeds is refused, naming the option to set, before any work.
 
+use crate::request::{AnalysisSettings, ContinuousInput, IriInput, SpeedRangeInput};
 use crate::spectral::{AnalysisOptions, InvalidInput};
 use crate::summary::Include;
 use crate::tables::TableKind;
@@ -32,6 +34,36 @@ impl Needs {
         }
     }
 
+    /// `settings` asking for this field, as a request naming a chart, a table or a section of it
+    /// expects: unchanged when they ask for it already; else with the defaults a request asking
+    /// for it without values gets:
+    /// * the continuous IRI: `"iri": {"continuous": {}}`, one value every 1 m, over the base
+    ///   length of localized roughness when the settings give one (as the query's
+    ///   `roughness_base_m` is the base length of both), else 7.62 m: the series drawn is then
+    ///   the one the rough areas beside it come from;
+    /// * a speed sweep: [`SpeedRangeInput::DEFAULT`], 20 to 120 km/h by 5, unless the settings
+    ///   list speeds (`speeds_kmh`), which a range would replace: that request is left as it is,
+    ///   and [`Needs::require`] refuses it.
+    pub fn imply(self, mut settings: AnalysisSettings) -> AnalysisSettings {
+        match self {
+            Needs::ContinuousIri => {
+                let iri = settings.iri.get_or_insert_with(IriInput::default);
+                if iri.continuous.is_none() {
+                    iri.continuous = Some(ContinuousInput {
+                        base_length_m: iri.localized_roughness.and_then(|r| r.base_length_m),
+                        step_m: None,
+                    });
+                }
+            }
+            Needs::SpeedSweep => {
+                if settings.speeds.is_none() && settings.speeds_kmh.is_none() {
+                    settings.speeds = Some(SpeedRangeInput::DEFAULT);
+                }
+            }
+        }
+        settings
+    }
+
     /// What it is and how to ask for it, in every request form.
     pub fn how(self) -> &'static str {
         match self {
@@ -41,7 +73,8 @@ impl Needs {
                  {\"continuous\": {}} in a JSON body"
             }
             Needs::SpeedSweep => {
-                "a speed sweep, which is computed only for a range of speeds: set \
+                "a speed sweep, a range of speeds in place of the list speeds_kmh: drop \
+                 speeds_kmh for the default range (20 to 120 km/h by 5), or set \
                  speeds=from:to:step (e.g. speeds=20:120:5) in the query, or \"speeds\": \
                  {\"from_kmh\": 20, \"to_kmh\": 120, \"step_kmh\": 5} in a JSON body"
             }
@@ -79,8 +112,9 @@ pub struct OutputQuery {
     /// One table of the report as `text/csv` (with `Accept: text/csv`, `text/*`, `*/*` or no
     /// Accept; refused beside an Accept that does not take text/csv): a header row with the unit
     /// in each column name, then one row per value, numbers in their shortest round-trip form
-    /// (the JSON's digits), `null` as an empty cell. `continuous_iri` needs
-    /// `iri_continuous_m`, `speed_sweep` a range of `speeds`.
+    /// (the JSON's digits), `null` as an empty cell. `continuous_iri` and `speed_sweep` turn on
+    /// what they need with its defaults when the request does not ask for it (the series every
+    /// 1 m; the speeds 20 to 120 km/h by 5, unless `speeds_kmh` lists speeds).
     #[param(schema_with = table_name_schema)]
     pub table: Option<String>,
     /// The JSON's shape: `summary` (the figures a dashboard tile shows, under 4 KB: profile,
@@ -100,7 +134,9 @@ fn table_name_schema() -> ObjectBuilder {
              Accept; a 422 beside an Accept that does not take text/csv, or beside include=): a \
              header row with the unit in each column name, then one row per value, numbers in \
              their shortest round-trip form (the JSON's digits), null as an empty cell. \
-             continuous_iri needs iri_continuous_m, speed_sweep a range of speeds.",
+             continuous_iri and speed_sweep turn on what they need with its defaults when the \
+             request does not ask for it: the continuous IRI every 1 m (iri_continuous_m=1), \
+             the speeds 20 to 120 km/h by 5 (speeds=20:120:5; refused beside speeds_kmh).",
         ))
 }
 
@@ -225,7 +261,20 @@ impl Output {
         }
     }
 
-    /// Refuse, before the analysis, an answer of a field the request did not ask for.
+    /// The field this answer needs that an analysis computes only when asked: a table's, or a
+    /// `speed_sweep` section's.
+    pub fn needs(&self) -> Option<Needs> {
+        match self {
+            Output::Table(kind) => kind.needs(),
+            Output::Json(Include::Sections(s)) if s.contains(&"speed_sweep") => {
+                Some(Needs::SpeedSweep)
+            }
+            Output::Json(_) => None,
+        }
+    }
+
+    /// Refuse, before the analysis, an answer of a field the request does not ask for (once
+    /// [`Needs::imply`] has turned it on, only a speed sweep beside listed speeds).
     ///
     /// # Errors
     /// An [`InvalidInput`] naming `table` (or `include`), the value and the option to set.

@@ -150,7 +150,8 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
     let (output, query) = parse_query(req.uri().query(), req.headers())?;
-    let query = query.options()?;
+    let mut query = query.options()?;
+    query.implied = output.needs();
     let upload = read_upload(&state, req, &query).await?;
     let answer = state
         .compute

@@ -24,9 +24,11 @@ pub const MAX_NAME_CHARS: usize = 80;
 /// Takes the bodies of `/v1/analyses` (JSON, `text/csv` / `text/plain` with the options in the
 /// query string, or multipart), and `name`, the input's name for the title; an unknown chart, or
 /// one with nothing to draw, is a 422 naming `kind`. `continuous_iri` draws the report's
-/// `iri.continuous` (asked by `iri_continuous_m`, or `iri.continuous` in JSON) with the
-/// localized-roughness threshold and areas; `speed_sweep` its `speed_sweep` (asked by a range of
-/// `speeds`): without the option, a 422 naming `kind` and the option to set.
+/// `iri.continuous` with the localized-roughness threshold and areas, `speed_sweep` its
+/// `speed_sweep`; a request that does not ask for them gets them with their defaults (the
+/// series every 1 m, as `iri_continuous_m=1`, over the roughness base length; the speeds 20 to
+/// 120 km/h by 5, as `speeds=20:120:5`). A `speed_sweep` chart beside listed speeds
+/// (`speeds_kmh`) is a 422 naming `kind` and the option to set.
 #[utoipa::path(
     post,
     path = "/v1/charts/{kind}",
@@ -59,7 +61,8 @@ pub async fn chart(
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
     let (name, query) = split_name(req.uri().query())?;
-    let query = query.options()?;
+    let mut query = query.options()?;
+    query.implied = kind.needs();
     let upload = read_upload(&state, req, &query).await?;
     let svg = state
         .compute

@@ -133,7 +133,7 @@ impl AnalysisInputs {
             return Err(RequestError::TooManySamples { limit: max_samples });
         }
         let (profile, body) = request.split();
-        let settings = AnalysisSettings::combine(body, query.settings.clone())?;
+        let settings = query.imply(AnalysisSettings::combine(body, query.settings.clone())?);
         Self::new(profile.into_profile(max_samples)?, &settings, max_samples)
     }
 
@@ -193,6 +193,7 @@ impl AnalysisInputs {
         max_samples: usize,
     ) -> Result<Self, RequestError> {
         let settings = AnalysisSettings::combine(body.unwrap_or_default(), query.settings.clone())?;
+        let settings = query.imply(settings);
         let mut inputs = Self::new(profile, &settings, max_samples)?;
         inputs.columns = columns;
         inputs.warnings = warnings;

@@ -10,6 +10,7 @@ use crate::formats::upload::UploadOptions;
 use crate::formats::{
     parse_column_list, ColumnRef, Decimal, FieldDelimiter, Missing, ReadOptions, TableOptions,
 };
+use crate::output::Needs;
 use crate::spectral::iri::IriUnits;
 use crate::spectral::response::Scale;
 use crate::spectral::{DistanceUnits, InvalidInput, Units};
@@ -114,6 +115,7 @@ impl UploadQuery {
             read: self.read_options()?,
             reads_table: self.reads_table(),
             settings: self.settings()?,
+            implied: None,
         })
     }
 
@@ -286,9 +288,22 @@ pub struct QueryOptions {
     /// The first table-reading parameter given, if any.
     pub reads_table: Option<&'static str>,
     pub settings: AnalysisSettings,
+    /// A field the answer asked for by name needs (a chart, a table, a section): turned on with
+    /// its defaults after the body's and the query's settings are combined, unless they ask for
+    /// it themselves ([`Needs::imply`]).
+    pub implied: Option<Needs>,
 }
 
 impl QueryOptions {
+    /// `settings` (the body's and the query's, combined) with what [`QueryOptions::implied`]
+    /// needs turned on.
+    pub fn imply(&self, settings: AnalysisSettings) -> AnalysisSettings {
+        match self.implied {
+            Some(need) => need.imply(settings),
+            None => settings,
+        }
+    }
+
     /// What the upload reader needs: the table options, the CRG lateral positions and how to
     /// read delimited text.
     pub fn upload_options(&self) -> UploadOptions {

@@ -50,6 +50,15 @@ pub struct SpeedRangeInput {
 }
 
 impl SpeedRangeInput {
+    /// The range a speed sweep takes when a chart, a table or a section asks for one and the
+    /// request gives no speeds: 20 to 120 km/h by 5 (21 speeds), from a town street to a
+    /// motorway; it holds the default listed speeds' span (25.6 to 120 km/h).
+    pub const DEFAULT: SpeedRangeInput = SpeedRangeInput {
+        from_kmh: 20.0,
+        to_kmh: 120.0,
+        step_kmh: 5.0,
+    };
+
     /// The range, checked by the core.
     ///
     /// # Errors

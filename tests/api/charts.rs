@@ -1,6 +1,6 @@
 //! `POST /v1/charts/{kind}` through the API: the continuous IRI and the speed sweep drawn from
 //! the report's own fields, one mark per number of the JSON of the same request; a chart of a
-//! field the request did not ask for is a 422 naming `kind` and the option to set.
+//! field the request did not ask for computes it with its defaults.
 
 use crate::helpers::*;
 use axum::body::Body;
@@ -107,33 +107,85 @@ async fn continuous_iri_and_speed_sweep_charts_have_a_mark_per_point_of_the_json
     }
 }
 
+/// A chart asked for by name computes what it draws: on a plain upload (and a JSON body without
+/// the option) `continuous_iri` and `speed_sweep` answer 200, the same bytes as the request with
+/// the defaults spelled out (the series every 1 m over 7.62 m, or over the roughness base length
+/// given; the speeds 20 to 120 km/h by 5).
 #[tokio::test]
-async fn a_chart_of_a_field_not_asked_for_is_a_422_naming_the_option() {
+async fn a_chart_turns_on_what_it_draws_with_its_defaults() {
     let app = spawn_app();
-    for (kind, option) in [
-        ("continuous_iri", "iri_continuous_m"),
-        ("speed_sweep", "speeds=20:120:5"),
+    for (kind, implied, spelled) in [
+        (
+            "continuous_iri",
+            "",
+            "iri_continuous_m=1&roughness_base_m=7.62",
+        ),
+        (
+            "continuous_iri",
+            "roughness_base_m=10",
+            "iri_continuous_m=1&roughness_base_m=10",
+        ),
+        ("speed_sweep", "", "speeds=20:120:5"),
+        (
+            "speed_sweep",
+            "seat_x_m=0.6",
+            "speeds=20:120:5&seat_x_m=0.6",
+        ),
     ] {
-        let p = post(&app, &format!("/v1/charts/{kind}")).await.problem(422);
-        assert_eq!(p["field"], "kind", "{p}");
-        assert_eq!(p["value"], kind, "{p}");
-        assert!(p["detail"].as_str().unwrap().contains(option), "{p}");
-        let p = app
-            .send(
-                Request::post(format!("/v1/charts/{kind}"))
-                    .header(header::CONTENT_TYPE, "application/json")
-                    .body(Body::from(
-                        serde_json::to_vec(
-                            &json!({"profile": {"elevations": class_c(4000), "spacing_m": 0.1}}),
-                        )
-                        .unwrap(),
-                    ))
-                    .unwrap(),
-            )
-            .await
-            .problem(422);
-        assert_eq!(p["field"], "kind", "{p}");
+        let got = post(&app, &format!("/v1/charts/{kind}?{implied}")).await;
+        assert_eq!(got.status.as_u16(), 200, "{kind}?{implied}: {:?}", got.body);
+        assert_eq!(got.content_type(), "image/svg+xml");
+        let want = post(&app, &format!("/v1/charts/{kind}?{spelled}")).await;
+        assert_eq!(want.status.as_u16(), 200, "{kind}?{spelled}");
+        assert!(
+            got.body == want.body,
+            "{kind}?{implied} differs from {kind}?{spelled}"
+        );
     }
+    // The sweep drawn has the 21 speeds of the default range: one mark per row's a_v.
+    let report = post(&app, "/v1/analyses?speeds=20:120:5").await.json();
+    let rows = report["speed_sweep"].as_array().unwrap();
+    assert_eq!(rows.len(), 21);
+    assert_eq!(rows[20]["speed_kmh"], 120.0);
+    // A JSON body without the option, and the same body with the defaults spelled out.
+    let body = |iri: Value| {
+        let mut v = json!({"profile": {"elevations": class_c(4000), "spacing_m": 0.1}});
+        if !iri.is_null() {
+            v["iri"] = iri;
+        }
+        serde_json::to_vec(&v).unwrap()
+    };
+    let chart = |bytes: Vec<u8>| {
+        app.send(
+            Request::post("/v1/charts/continuous_iri")
+                .header(header::CONTENT_TYPE, "application/json")
+                .body(Body::from(bytes))
+                .unwrap(),
+        )
+    };
+    let got = chart(body(Value::Null)).await;
+    assert_eq!(got.status.as_u16(), 200, "{:?}", got.body);
+    let want = chart(body(
+        json!({"continuous": {"base_length_m": 7.62, "step_m": 1}}),
+    ))
+    .await;
+    assert!(got.body == want.body);
+    // A sweep chart beside listed speeds is refused: a range would replace the list.
+    let p = post(&app, "/v1/charts/speed_sweep?speeds_kmh=80")
+        .await
+        .problem(422);
+    assert_eq!(p["field"], "kind", "{p}");
+    assert_eq!(p["value"], "speed_sweep", "{p}");
+    let detail = p["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("speeds_kmh") && detail.contains("speeds=20:120:5"),
+        "{p}"
+    );
+}
+
+#[tokio::test]
+async fn a_chart_refuses_what_is_not_a_charts() {
+    let app = spawn_app();
     // Output options of /v1/analyses are not a chart's.
     let p = post(&app, "/v1/charts/psd?table=psd").await.problem(422);
     assert_eq!(p["field"], "query", "{p}");

@@ -404,18 +404,11 @@ async fn bad_output_options_are_422s_naming_the_field_and_value() {
             &["table="],
         ),
         (
-            "table=continuous_iri",
-            Some("text/csv"),
-            "table",
-            Some("continuous_iri"),
-            &["iri_continuous_m"],
-        ),
-        (
-            "table=speed_sweep",
+            "table=speed_sweep&speeds_kmh=80",
             Some("text/csv"),
             "table",
             Some("speed_sweep"),
-            &["speeds=20:120:5"],
+            &["speeds_kmh", "speeds=20:120:5"],
         ),
         (
             "include=psd,nope",
@@ -425,11 +418,11 @@ async fn bad_output_options_are_422s_naming_the_field_and_value() {
             &["summary", "responses"],
         ),
         (
-            "include=speed_sweep",
+            "include=speed_sweep&speeds_kmh=80,120",
             None,
             "include",
             Some("speed_sweep"),
-            &["speeds="],
+            &["speeds=", "speeds_kmh"],
         ),
         (
             "table=psd&table=bands",
@@ -554,4 +547,49 @@ async fn the_summary_is_under_4_kb_with_16_speeds_and_holds_the_reports_figures(
         assert_eq!(array(&s["responses"]["speed_kmh"]).len(), speeds);
         assert_summary_is_of(&s, &full);
     }
+}
+
+/// A table (or the `speed_sweep` section) asked for by name computes what it needs with its
+/// defaults: on a plain upload the answer is that of the request with the defaults spelled out
+/// (the continuous IRI every 1 m over 7.62 m; the speeds 20 to 120 km/h by 5), byte for byte.
+#[tokio::test]
+async fn a_table_turns_on_what_it_needs_with_its_defaults() {
+    let app = spawn_app();
+    for (implied, spelled) in [
+        (
+            "table=continuous_iri",
+            "table=continuous_iri&iri_continuous_m=1&roughness_base_m=7.62",
+        ),
+        ("table=speed_sweep", "table=speed_sweep&speeds=20:120:5"),
+    ] {
+        let got = csv_of(&app, implied).await;
+        assert_eq!(
+            got.status,
+            200,
+            "{implied}: {}",
+            String::from_utf8_lossy(&got.body)
+        );
+        let want = csv_of(&app, spelled).await;
+        assert_eq!(want.status, 200, "{spelled}");
+        assert!(got.body == want.body, "{implied} differs from {spelled}");
+    }
+    // One row a speed of the default range.
+    let sweep = csv_of(&app, "table=speed_sweep").await;
+    let text = std::str::from_utf8(&sweep.body).unwrap();
+    let speeds: Vec<f64> = csv::Reader::from_reader(text.as_bytes())
+        .records()
+        .map(|r| r.unwrap()[0].parse().unwrap())
+        .collect();
+    let range: Vec<f64> = (0..=20).map(|i| 20.0 + 5.0 * f64::from(i)).collect();
+    assert_eq!(speeds, range);
+    let got = post_with(&app, "include=speed_sweep", None, read(SOREL)).await;
+    assert_eq!(got.status, 200);
+    let want = post_with(
+        &app,
+        "include=speed_sweep&speeds=20:120:5",
+        None,
+        read(SOREL),
+    )
+    .await;
+    assert_eq!(got.json(), want.json());
 }
