@@ -1,6 +1,9 @@
-//! README's limits table, held to the constants the code checks: each row is built here from the
-//! constants and must stand in README.md as it is. A bound changed in the code and not in the README
-//! (or the reverse) fails here.
+//! The documentation's shape and its limits table: README.md is a quickstart of at most
+//! [`README_MAX_LINES`] lines linking every page of docs/, every relative link of README.md and
+//! docs/ resolves, and the limits table of docs/api.md is held to the constants the code checks:
+//! each row is built here from the constants and must stand in docs/api.md as it is. A bound
+//! changed in the code and not in the docs (or the reverse) fails here. (The examples of README.md
+//! and docs/ are run by tests/api/docs_examples.rs.)
 
 use ridespec::formats::{MAX_COLUMNS, MAX_LINE_BYTES};
 use ridespec::http::{Settings, DEFAULT_BODY_LIMIT_BYTES, DEFAULT_MAX_SAMPLES, QUEUE_PER_WORKER};
@@ -15,8 +18,95 @@ use ridespec::spectral::response::{
 };
 use ridespec::spectral::sweep::MAX_SWEEP_SPEEDS;
 
-fn readme() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
+/// The most lines README.md may have: a newcomer reads it in one sitting.
+const README_MAX_LINES: usize = 200;
+
+fn page(path: &str) -> String {
+    std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR")))
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The pages of docs/ (`docs/api.md`, ...), sorted.
+fn doc_pages() -> Vec<String> {
+    let mut pages: Vec<String> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/docs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".md"))
+        .map(|n| format!("docs/{n}"))
+        .collect();
+    pages.sort();
+    pages
+}
+
+#[test]
+fn the_readme_is_a_quickstart_linking_every_page_of_docs() {
+    let readme = page("README.md");
+    let lines = readme.lines().count();
+    assert!(
+        lines <= README_MAX_LINES,
+        "README.md has {lines} lines, more than {README_MAX_LINES}"
+    );
+    // The two commands come first.
+    let first = readme.find("cargo run --release").unwrap();
+    assert!(
+        first < readme.find("## ").unwrap(),
+        "the commands are not first"
+    );
+    assert!(readme[..first + 200].contains("cargo test"));
+    let pages = doc_pages();
+    for want in ["api", "formats", "vehicles", "performance", "deployment"] {
+        assert!(
+            pages.contains(&format!("docs/{want}.md")),
+            "docs/{want}.md is missing"
+        );
+    }
+    for p in &pages {
+        assert!(
+            readme.contains(&format!("]({p})")),
+            "README.md does not link {p}"
+        );
+    }
+}
+
+#[test]
+fn every_relative_link_of_the_docs_resolves() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in std::iter::once("README.md".to_string()).chain(doc_pages()) {
+        let text = page(&name);
+        let dir = root.join(&name).parent().unwrap().to_path_buf();
+        for (i, _) in text.match_indices("](") {
+            let target = &text[i + 2..];
+            let target = &target[..target.find(')').unwrap()];
+            if target.starts_with("http") || target.starts_with('#') {
+                continue;
+            }
+            let (file, anchor) = target.split_once('#').unwrap_or((target, ""));
+            let path = dir.join(file);
+            assert!(path.exists(), "{name}: link to {target}: no such file");
+            if !anchor.is_empty() {
+                // GitHub's anchor of a heading: lower case, spaces to '-', punctuation dropped.
+                let headings: Vec<String> = std::fs::read_to_string(&path)
+                    .unwrap()
+                    .lines()
+                    .filter_map(|l| l.strip_prefix("## ").or_else(|| l.strip_prefix("# ")))
+                    .map(|h| {
+                        h.to_lowercase()
+                            .chars()
+                            .filter_map(|c| match c {
+                                ' ' => Some('-'),
+                                c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+                                _ => None,
+                            })
+                            .collect()
+                    })
+                    .collect();
+                assert!(
+                    headings.iter().any(|h| h == anchor),
+                    "{name}: link to {target}: no such heading"
+                );
+            }
+        }
+    }
 }
 
 /// 1e9 as README writes it.
@@ -26,7 +116,7 @@ fn e(x: f64) -> String {
 
 #[test]
 fn the_limits_table_states_the_checked_bounds() {
-    let readme = readme();
+    let api = page("docs/api.md");
     let d = Settings::default();
     let rows = [
         format!(
@@ -88,6 +178,6 @@ fn the_limits_table_states_the_checked_bounds() {
         ),
     ];
     for row in rows {
-        assert!(readme.contains(&row), "README.md lacks the row\n{row}");
+        assert!(api.contains(&row), "docs/api.md lacks the row\n{row}");
     }
 }

@@ -1,4 +1,5 @@
-//! Golden outputs of the README's examples, byte for byte: they guard refactors of the request
+//! Golden outputs of the examples of README.md and docs/ (docs_examples.rs holds this list to
+//! them), byte for byte: they guard refactors of the request
 //! path (the numbers themselves are held to independent references elsewhere). A change that
 //! means to change a response regenerates them with `RIDESPEC_BLESS=1 cargo test --test api
 //! golden` and says why in its commit.
@@ -6,8 +7,8 @@
 use crate::helpers::*;
 use serde_json::json;
 
-/// The README's examples: (file name, method path, content type, body).
-fn examples() -> Vec<(&'static str, &'static str, String, Vec<u8>)> {
+/// The examples with a golden file: (file name, method path, content type, body).
+pub(crate) fn examples() -> Vec<(&'static str, &'static str, String, Vec<u8>)> {
     let vehicle = json!({"vehicle": {
         "body_mass_kg": 1210, "pitch_inertia_kg_m2": 1830, "cg_to_front_axle_m": 1.17, "cg_to_rear_axle_m": 1.63,
         "front": {"suspension_stiffness_n_m": 26500, "suspension_damping_n_s_m": 1520, "unsprung_mass_kg": 41,
@@ -42,6 +43,12 @@ fn examples() -> Vec<(&'static str, &'static str, String, Vec<u8>)> {
         (
             "analyses-table-iri-segments.csv",
             "/v1/analyses?table=iri_segments",
+            "text/plain".into(),
+            read("examples/profiles/sorel_profile_1.txt"),
+        ),
+        (
+            "charts-psd.svg",
+            "/v1/charts/psd?name=sorel_profile_1.txt",
             "text/plain".into(),
             read("examples/profiles/sorel_profile_1.txt"),
         ),

@@ -8,6 +8,7 @@ mod batch;
 mod charts;
 mod comfort;
 mod deploy;
+mod docs_examples;
 mod endpoints;
 mod errors;
 mod formats;
