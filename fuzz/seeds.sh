@@ -45,6 +45,15 @@ seed decimal_tab 000 004 "$tmp/decimal_tab" 002
 seed extra_by_name 000 000 "$tmp/extra" 300
 seed extra_by_index 000 000 "$tmp/extra" 100
 seed gaps 000 006 "$tmp/gaps" 040
+# Coordinates: by header (any case, quoted, decimal commas, a gap filled), and named (lat=, lon=4).
+head -n 160 "$root/examples/profiles/geo_route.csv" >"$tmp/geo"
+awk -F, 'NR == 2 { print "\"Station\";\"z\";\"LATITUDE\";\"Lng\""; next }
+    NR > 2 { for (i = 1; i <= 4; i++) gsub(/\./, ",", $i); print $1 ";" $2 ";" (NR == 40 ? "" : $3) ";" $4 }' \
+    "$tmp/geo" >"$tmp/geo_decimal"
+seed geo 010 000 "$tmp/geo"
+seed geo_chunked 010 013 "$tmp/geo"
+seed geo_decimal_gap 010 000 "$tmp/geo_decimal" 040
+seed geo_named 010 005 "$tmp/geo" 200
 
 # json_body: an analysis request, a modes request, a response request.
 elev=$(awk 'NR > 1 { split($0, f, ","); printf "%s%s", (NR > 2 ? "," : ""), f[2] }' "$tmp/bump")

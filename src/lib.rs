@@ -9,6 +9,7 @@ pub mod charts;
 pub mod cli;
 pub mod close;
 pub mod formats;
+pub mod geo;
 pub mod http;
 pub mod output;
 pub mod request;

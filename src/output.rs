@@ -1,5 +1,7 @@
 //! What an analysis answers, apart from any transport: the JSON report (whole, as its summary, or
-//! some of its sections: `include=`), or one of its CSV tables (`table=` with `Accept: text/csv`).
+//! some of its sections: `include=`), one of its CSV tables (`table=` with `Accept: text/csv`),
+//! or its segments and rough areas as GeoJSON (`format=geojson` or `Accept:
+//! application/geo+json`, for a profile with coordinates).
 //! These are output options: they shape the one report, never what is computed, so they are not
 //! analysis settings (not in a JSON body, not in a multipart `options` part) and are read from the
 //! query string beside [`UploadQuery`](crate::request::UploadQuery).
@@ -8,6 +10,7 @@
 //! table, a chart or a section of them is refused, naming the option to set ([`Needs`]), before
 //! any work.
 
+use crate::spectral::route::{check_geo_step, Route, DEFAULT_GEO_STEP_M};
 use crate::spectral::{AnalysisOptions, InvalidInput};
 use crate::summary::Include;
 use crate::tables::TableKind;
@@ -72,7 +75,7 @@ impl Needs {
 }
 
 /// The output options of `POST /v1/analyses`, from its query string.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Deserialize, utoipa::IntoParams)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, utoipa::IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 pub struct OutputQuery {
@@ -89,6 +92,24 @@ pub struct OutputQuery {
     /// `psd`, `iso8608`, `iri`, `vehicle`, `modes`, `responses`, `speed_sweep`, `warnings`).
     /// Default: the whole report.
     pub include: Option<String>,
+    /// `geojson` answers the report on a map (as `Accept: application/geo+json` does): an RFC
+    /// 7946 FeatureCollection of a LineString per IRI segment and per localized-roughness area,
+    /// `[longitude, latitude]` in WGS 84 degrees, for an upload with `lat` and `lon` columns
+    /// (a 422 naming `lat` for one without). `json` (the default) the report.
+    #[param(inline)]
+    pub format: Option<OutputFormat>,
+    /// With GeoJSON: the profile's positions inside a segment or an area are kept at most one
+    /// every this many metres (default 10; from 0.01 to 1000000); the ends are always kept.
+    #[param(minimum = 0.01, maximum = 1e6)]
+    pub geo_step_m: Option<f64>,
+}
+
+/// The answer's format by name (`format=`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, utoipa::ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum OutputFormat {
+    Json,
+    Geojson,
 }
 
 fn table_name_schema() -> ObjectBuilder {
@@ -167,12 +188,14 @@ impl Accept {
 }
 
 /// What `POST /v1/analyses` answers.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Output {
     /// The report as JSON, shaped by `include`.
     Json(Include),
     /// One table as CSV.
     Table(TableKind),
+    /// The segments and rough areas as GeoJSON, positions at most one every `step_m` inside.
+    GeoJson { step_m: f64 },
 }
 
 impl Output {
@@ -188,6 +211,39 @@ impl Output {
     pub fn resolve(query: &OutputQuery, accept: &Accept) -> Result<Self, InvalidInput> {
         let csv = accept.takes("text", "csv");
         let json = accept.takes("application", "json");
+        // GeoJSON: asked by name, or by an Accept that prefers application/geo+json to JSON.
+        let geo = match query.format {
+            Some(OutputFormat::Geojson) => true,
+            Some(OutputFormat::Json) => false,
+            None => {
+                accept.ranges.is_some()
+                    && accept.quality("application", "geo+json")
+                        > accept.quality("application", "json")
+            }
+        };
+        if geo {
+            if let Some((name, value)) = query
+                .table
+                .as_ref()
+                .map(|t| ("table", t))
+                .or(query.include.as_ref().map(|i| ("include", i)))
+            {
+                return Err(InvalidInput::new(
+                    name,
+                    value,
+                    "shapes the JSON or CSV answer; GeoJSON (format=geojson or Accept:                      application/geo+json) answers the segments and rough areas on a map: give one",
+                ));
+            }
+            let step_m = check_geo_step(query.geo_step_m.unwrap_or(DEFAULT_GEO_STEP_M))?;
+            return Ok(Output::GeoJson { step_m });
+        }
+        if let Some(step) = query.geo_step_m {
+            return Err(InvalidInput::new(
+                "geo_step_m",
+                step,
+                "shapes the GeoJSON answer: give it with format=geojson (or Accept: application/geo+json)",
+            ));
+        }
         match (&query.table, &query.include) {
             (Some(_), Some(include)) => Err(InvalidInput::new(
                 "include",
@@ -235,7 +291,22 @@ impl Output {
             Output::Json(Include::Sections(s)) if s.contains(&"speed_sweep") => {
                 Needs::require(Some(Needs::SpeedSweep), options, "include", "speed_sweep")
             }
-            Output::Json(_) => Ok(()),
+            Output::Json(_) | Output::GeoJson { .. } => Ok(()),
+        }
+    }
+
+    /// Refuse GeoJSON of a profile that has no coordinates, before the analysis.
+    ///
+    /// # Errors
+    /// An [`InvalidInput`] naming `lat` (and `lon`).
+    pub fn check_route(&self, route: Option<&Route>) -> Result<(), InvalidInput> {
+        match (self, route) {
+            (Output::GeoJson { .. }, None) => Err(InvalidInput::new(
+                "lat",
+                "absent",
+                "GeoJSON needs the profile's coordinates: a text upload with lat and lon columns                  (header lat/latitude and lon/lng/longitude, or lat= and lon= naming them)",
+            )),
+            _ => Ok(()),
         }
     }
 }
@@ -256,6 +327,7 @@ mod tests {
         let q = OutputQuery {
             table: table.map(String::from),
             include: include.map(String::from),
+            ..OutputQuery::default()
         };
         Output::resolve(&q, &Accept::parse(accept))
     }

@@ -90,11 +90,19 @@ impl Csv {
     }
 
     fn row(&mut self, cells: impl IntoIterator<Item = Option<f64>>) {
+        self.row_then(cells, None);
+    }
+
+    /// A row of numbers, then a text cell when `text` is given (quoted as CSV needs).
+    fn row_then(&mut self, cells: impl IntoIterator<Item = Option<f64>>, text: Option<&str>) {
         for cell in cells {
             let text = match cell {
                 Some(v) if v.is_finite() => self.buf.format_finite(v),
                 _ => "",
             };
+            self.out.write_field(text).expect("writing to memory");
+        }
+        if let Some(text) = text {
             self.out.write_field(text).expect("writing to memory");
         }
         self.out
@@ -104,7 +112,7 @@ impl Csv {
 
     fn finish(self) -> String {
         let bytes = self.out.into_inner().expect("writing to memory");
-        String::from_utf8(bytes).expect("numbers and ASCII headers")
+        String::from_utf8(bytes).expect("numbers, headers and UTF-8 names")
     }
 }
 
@@ -154,27 +162,31 @@ fn header<'a>(base: &[&'a str], in_per_mi: Option<&'a str>, tracks: &'a [String]
 }
 
 /// The segment IRIs (the MRI with several tracks; `in_per_mi` beside it when the report has
-/// it), then each track's when there are several.
+/// it), then each track's when there are several, then the segment's `condition` (last, so the
+/// numeric columns keep their places).
 pub fn iri_segments(report: &Report) -> String {
     let iri = &report.iri;
     let in_per_mi = iri.segments.first().is_some_and(|s| s.in_per_mi.is_some());
     let tracks = track_columns(report, "m_per_km");
-    let mut csv = Csv::new(&header(
+    let mut columns = header(
         &["start_m", "end_m", "m_per_km"],
         in_per_mi.then_some("in_per_mi"),
         &tracks,
-    ));
+    );
+    columns.push("condition");
+    let mut csv = Csv::new(&columns);
     for (i, s) in iri.segments.iter().enumerate() {
         let each = iri
             .tracks
             .iter()
             .filter(|_| !tracks.is_empty())
             .map(|t| t.segments.get(i).map(|s| s.m_per_km));
-        csv.row(
+        csv.row_then(
             [Some(s.start_m), Some(s.end_m), Some(s.m_per_km)]
                 .into_iter()
                 .chain(in_per_mi.then_some(s.in_per_mi))
                 .chain(each),
+            Some(s.condition.as_deref().unwrap_or("")),
         );
     }
     csv.finish()

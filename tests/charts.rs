@@ -201,16 +201,32 @@ fn iri_chart_has_one_bar_per_segment_and_the_overall_line() {
         &doc,
         &["Station (m)", "IRI (m/km)", "Overall IRI 3.34 m/km"],
     );
-    // The bars are drawn at 0.85 opacity of the series colour, the legend sample at 0.6.
-    let bars = doc
-        .descendants()
-        .filter(|n| {
-            n.has_tag_name("rect")
-                && n.attribute("fill") == Some(&hex(charts::colour(0)))
-                && n.attribute("opacity") == Some("0.85")
-        })
-        .count();
-    assert_eq!(bars, report.iri.segments.len());
+    // The bars are drawn at 0.85 opacity of their condition's colour (the legend sample at 0.6):
+    // as many of each colour as segments the regulation's thresholds put in that category (good
+    // < 95 in/mi, fair 95 to 170, poor > 170; 1 m/km = 63.36 in/mi).
+    let bars = |c: usize| {
+        doc.descendants()
+            .filter(|n| {
+                n.has_tag_name("rect")
+                    && n.attribute("fill") == Some(&hex(charts::condition_colour(c, 3)))
+                    && n.attribute("opacity") == Some("0.85")
+            })
+            .count()
+    };
+    let category = |m_per_km: f64| match m_per_km * 63.36 {
+        v if v < 95.0 => 0,
+        v if v <= 170.0 => 1,
+        _ => 2,
+    };
+    for c in 0..3 {
+        let want = report
+            .iri
+            .segments
+            .iter()
+            .filter(|s| category(s.m_per_km) == c)
+            .count();
+        assert_eq!(bars(c), want, "category {c}");
+    }
     // The overall line sits at the report's IRI through the y mapping.
     let frame = out.frames[0];
     let line = polylines_of(&doc, &hex(EMPHASIS), Some("2"))
@@ -219,6 +235,45 @@ fn iri_chart_has_one_bar_per_segment_and_the_overall_line() {
         .unwrap();
     let want = pixel(&frame, 0.0, report.iri.m_per_km).1;
     assert_close("overall IRI y", line[0].1, want, 0.0, 1.0);
+}
+
+/// The geo-referenced example holds good, fair and poor segments: each category its colour (the
+/// Okabe-Ito bluish green, orange and vermillion) and its legend entry with the regulation's range.
+#[test]
+fn iri_chart_colours_each_condition_with_its_range_in_the_legend() {
+    let path = format!(
+        "{}/examples/profiles/geo_route.csv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let table = read_text(&std::fs::read(path).unwrap(), 1_000_000).unwrap();
+    let query = UploadQuery {
+        units: Some(ridespec::spectral::Units::Mm),
+        ..UploadQuery::default()
+    }
+    .options()
+    .unwrap();
+    let report = AnalysisInputs::from_table(table, None, &query, 1_000_000)
+        .unwrap()
+        .analyze()
+        .unwrap();
+    let out = charts::iri_chart(&report, "geo_route.csv").unwrap();
+    keep("iri-conditions", &out.svg);
+    let doc = Document::parse(&out.svg).unwrap();
+    assert_labels(
+        &doc,
+        &["good (< 95 in/mi)", "fair (95–170 in/mi)", "poor (> 170 in/mi)"],
+    );
+    for (c, rgb) in [(0, "#009E73"), (1, "#E69F00"), (2, "#D55E00")] {
+        assert_eq!(hex(charts::condition_colour(c, 3)).to_uppercase(), rgb);
+        let n = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some(&hex(charts::condition_colour(c, 3))) && n.attribute("opacity") == Some("0.85"))
+            .count();
+        let name = ["good", "fair", "poor"][c];
+        let want = report.iri.segments.iter().filter(|s| s.condition.as_deref() == Some(name)).count();
+        assert!(want > 0, "{name}");
+        assert_eq!(n, want, "{name}");
+    }
 }
 
 #[test]

@@ -286,7 +286,8 @@ fn in_per_mi_is_every_m_per_km_times_63_36_and_absent_by_default() {
     };
     let plain =
         serde_json::to_value(analyze(&profile, &HalfCar::default(), &opts).unwrap().iri).unwrap();
-    assert!(!plain.to_string().contains("in_per_mi"));
+    // No in/mi figure (the condition scheme's unit may say "in_per_mi": a value, not a figure).
+    assert!(!plain.to_string().contains("in_per_mi\":"));
     opts.iri_units = IriUnits::InPerMi;
     let report = analyze(&profile, &HalfCar::default(), &opts).unwrap();
     let v = serde_json::to_value(&report.iri).unwrap();

@@ -14,7 +14,8 @@
 //! Asserted: no panic; reading in chunks, with or without a size hint, gives exactly what reading
 //! in one piece gives (NaN for NaN: a missing cell kept by `missing=interpolate`); a table without
 //! `missing=interpolate` holds only finite numbers; a profile has at most the limit's samples per
-//! track, however it was resampled, and only finite elevations; a report has only finite numbers.
+//! track, however it was resampled, and only finite elevations; coordinates, when read, are in
+//! range at every station; a report has only finite numbers.
 
 #![no_main]
 
@@ -71,7 +72,8 @@ const DELIMITERS: [Option<FieldDelimiter>; 8] = [
     Some(FieldDelimiter::Whitespace),
 ];
 
-/// Byte 2: bits 0-1 the decimal separator, 2-4 the delimiter, 5 missing values, 6-7 the columns.
+/// Byte 2: bits 0-1 the decimal separator, 2-4 the delimiter, 5 missing values, 6-7 the columns
+/// (and the coordinates).
 fn read_options(b: u8) -> ReadOptions {
     let mut opts = ReadOptions {
         decimal: match b & 3 {
@@ -89,7 +91,14 @@ fn read_options(b: u8) -> ReadOptions {
     };
     match b >> 6 {
         1 => opts.station = Some(ColumnRef::Index(2)),
-        2 => opts.tracks = parse_column_list("tracks", "z").ok(),
+        // Coordinates named as well (by header name: `lat`, and `lon` by index 4), beside the
+        // default detection by header (`lat`, `latitude`, `lon`, `lng`, `longitude`) the other
+        // cases take.
+        2 => {
+            opts.tracks = parse_column_list("tracks", "z").ok();
+            opts.lat = Some(ColumnRef::Name("lat".into()));
+            opts.lon = Some(ColumnRef::Index(4));
+        }
         3 => {
             opts.station = Some(ColumnRef::Name("x".into()));
             opts.tracks = Some(vec![ColumnRef::Index(3)]);
@@ -154,6 +163,12 @@ fuzz_target!(|data: &[u8]| {
             .all(|v| v.is_finite()),
         "a missing value left in the profile"
     );
+    if let Some(route) = &inputs.route {
+        for &x in route.stations_m() {
+            let [lon, lat] = route.at(x);
+            assert!((-180.0..=180.0).contains(&lon) && (-90.0..=90.0).contains(&lat));
+        }
+    }
     if let Ok(report) = inputs.analyze() {
         if let Err(e) = common::check_report(&report) {
             panic!("non-finite output: {e}");

@@ -38,6 +38,27 @@ pub const REFERENCE_TEXT: RGBColor = RGBColor(85, 85, 85);
 /// Fitted and overall lines.
 pub const EMPHASIS: RGBColor = RGBColor(0, 0, 0);
 
+/// The condition colours, lowest IRI first: Okabe-Ito bluish green, orange, vermillion.
+pub const CONDITION_STOPS: [RGBColor; 3] = [
+    RGBColor(0, 158, 115),
+    RGBColor(230, 159, 0),
+    RGBColor(213, 94, 0),
+];
+
+/// The colour of condition category `i` of `n`: [`CONDITION_STOPS`] for three (good, fair,
+/// poor), else evenly along the ramp through them (the page's route uses the same rule).
+pub fn condition_colour(i: usize, n: usize) -> RGBColor {
+    if n < 2 {
+        return CONDITION_STOPS[0];
+    }
+    let t = i.min(n - 1) as f64 / (n - 1) as f64 * (CONDITION_STOPS.len() - 1) as f64;
+    let k = (t.floor() as usize).min(CONDITION_STOPS.len() - 2);
+    let f = t - k as f64;
+    let (a, b) = (CONDITION_STOPS[k], CONDITION_STOPS[k + 1]);
+    let mix = |x: u8, y: u8| (x as f64 + f * (y as f64 - x as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// The colour of the `i`-th series.
 pub fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]

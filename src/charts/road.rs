@@ -2,7 +2,7 @@
 
 use super::plot::{render, Axes, Axis, LegendAt, Mark, Panel, Rendered, Scale, Series};
 use super::ticks::superscript;
-use super::{colour, ChartError, EMPHASIS, REFERENCE, REFERENCE_TEXT};
+use super::{colour, condition_colour, ChartError, EMPHASIS, REFERENCE, REFERENCE_TEXT};
 use crate::output::Needs;
 use crate::spectral::iso8608;
 use crate::spectral::psd::N0_CPM;
@@ -158,7 +158,8 @@ impl LogBox {
     }
 }
 
-/// Segment IRI as bars from each segment's start to its end, and the overall IRI as a line.
+/// Segment IRI as bars from each segment's start to its end, coloured by condition (one legend
+/// entry per category that has a segment, with its range), and the overall IRI as a line.
 ///
 /// # Errors
 /// [`ChartError::NoData`] when the report has no segment.
@@ -168,37 +169,51 @@ pub fn iri_chart(report: &Report, source: &str) -> Result<Rendered, ChartError> 
         return Err(ChartError::NoData("the report has no IRI segment".into()));
     };
     let which = if iri.tracks.len() > 1 { "MRI" } else { "IRI" };
-    let bars = iri
-        .segments
-        .iter()
-        .map(|s| {
-            let gap = 0.04 * (s.end_m - s.start_m);
-            [s.start_m + gap, s.end_m - gap, s.m_per_km]
+    let scheme = &iri.conditions.scheme;
+    let n = scheme.names.len();
+    let mut bars = vec![Vec::new(); n];
+    for s in &iri.segments {
+        let gap = 0.04 * (s.end_m - s.start_m);
+        bars[scheme.category(s.m_per_km)].push([s.start_m + gap, s.end_m - gap, s.m_per_km]);
+    }
+    let unit = match scheme.unit {
+        crate::spectral::iri::IriUnits::MPerKm => "m/km",
+        crate::spectral::iri::IriUnits::InPerMi => "in/mi",
+    };
+    let t = &scheme.thresholds;
+    let mut series: Vec<Series> = bars
+        .into_iter()
+        .enumerate()
+        .filter(|(_, b)| !b.is_empty())
+        .map(|(i, b)| {
+            let range = if i == 0 {
+                format!("< {} {unit}", short(t[0]))
+            } else if i == n - 1 {
+                format!("> {} {unit}", short(t[n - 2]))
+            } else {
+                format!("{}–{} {unit}", short(t[i - 1]), short(t[i]))
+            };
+            Series {
+                name: Some(format!("{} ({range})", scheme.names[i])),
+                colour: condition_colour(i, n),
+                mark: Mark::Bars(b),
+            }
         })
         .collect();
-    let series = vec![
-        Series {
-            name: Some(format!(
-                "Segment {which}, {} m",
-                short(iri.segment_length_m)
-            )),
-            colour: colour(0),
-            mark: Mark::Bars(bars),
+    series.push(Series {
+        name: Some(format!("Overall {which} {:.2} m/km", iri.m_per_km)),
+        colour: EMPHASIS,
+        mark: Mark::Line {
+            points: vec![(first.start_m, iri.m_per_km), (last.end_m, iri.m_per_km)],
+            width: 2,
         },
-        Series {
-            name: Some(format!("Overall {which} {:.2} m/km", iri.m_per_km)),
-            colour: EMPHASIS,
-            mark: Mark::Line {
-                points: vec![(first.start_m, iri.m_per_km), (last.end_m, iri.m_per_km)],
-                width: 2,
-            },
-        },
-    ];
+    });
     let axes = Axes {
         caption: format!(
-            "{} segments of {} m",
+            "{} segments of {} m, segment {which} coloured by condition ({})",
             iri.segments.len(),
-            short(iri.segment_length_m)
+            short(iri.segment_length_m),
+            scheme.source
         ),
         x: Axis::new("Station (m)", Scale::Linear).with_range(first.start_m, last.end_m),
         y: Axis::new(format!("{which} (m/km)"), Scale::Linear),

@@ -10,6 +10,7 @@
 
 use crate::formats::upload::UploadReader;
 use crate::http::DEFAULT_MAX_SAMPLES;
+use crate::output::{Accept, Output};
 use crate::request::{
     parse_json, AnalysisInputs, QueryOptions, RequestError, UploadQuery, VehicleSpec,
 };
@@ -33,7 +34,7 @@ pub enum CliError {
     Usage(String),
     /// A batch in which some inputs failed: each has its error line in the output, and the batch
     /// went on past it.
-    #[error("{failed} of {total} inputs failed (each has an error line in the output)")]
+    #[error("{failed} of {total} inputs failed (each has an error line in the output, on stderr with --format geojson)")]
     Batch { failed: usize, total: usize },
 }
 
@@ -147,6 +148,40 @@ pub struct AnalyzeArgs {
     /// Pretty-print the JSON of one report (not with NDJSON).
     #[arg(long)]
     pub pretty: bool,
+    /// Latitude column (WGS 84 degrees), by header name or 1-based index (default: a header's
+    /// lat or latitude, any case).
+    #[arg(long)]
+    pub lat: Option<String>,
+    /// Longitude column (WGS 84 degrees), by header name or 1-based index (default: a header's
+    /// lon, lng or longitude, any case).
+    #[arg(long)]
+    pub lon: Option<String>,
+    /// Output: json (default: the report, or NDJSON for a batch) or geojson (one RFC 7946
+    /// FeatureCollection of the segments and rough areas of every input, streamed as each input
+    /// finishes; inputs need lat and lon columns, and one that fails is reported on stderr).
+    #[arg(long, value_enum, default_value_t = CliFormat::Json)]
+    pub format: CliFormat,
+    /// With --format geojson: positions inside a segment or area at most one every this many
+    /// metres (default 10).
+    #[arg(long)]
+    pub geo_step_m: Option<f64>,
+    /// Condition thresholds of the segment IRIs, comma-separated, in --condition-unit (with
+    /// --condition-names; default 23 CFR 490.313(b)(1): 95 and 170 in/mi).
+    #[arg(long)]
+    pub condition_thresholds: Option<String>,
+    /// The unit of --condition-thresholds: m_per_km or in_per_mi.
+    #[arg(long)]
+    pub condition_unit: Option<String>,
+    /// Condition names, comma-separated, lowest IRI first (one more than the thresholds).
+    #[arg(long)]
+    pub condition_names: Option<String>,
+}
+
+/// `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CliFormat {
+    Json,
+    Geojson,
 }
 
 impl Default for AnalyzeArgs {
@@ -175,7 +210,20 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
         return super::batch::run(args, out);
     }
     let (mut input, len) = open(&args.files[0])?;
-    let report = Analysis::new(args, true)?.report(&mut input, len)?;
+    let analysis = Analysis::new(args, true)?;
+    if let Some(step_m) = analysis.geo_step_m {
+        if args.pretty {
+            return Err(CliError::Usage("--pretty is for the JSON report".into()));
+        }
+        let source = args.files[0].to_string_lossy();
+        let features = analysis.features(&mut input, len, step_m, &source)?;
+        let mut collection = crate::geo::Collection::new(&mut *out);
+        collection.write(&features)?;
+        collection.finish()?;
+        out.write_all(b"\n")?;
+        return Ok(());
+    }
+    let report = analysis.report(&mut input, len)?;
     let json = if args.pretty {
         serde_json::to_vec_pretty(&report)
     } else {
@@ -188,9 +236,9 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliError>
 }
 
 impl AnalyzeArgs {
-    /// Whether the output is NDJSON: several inputs, a directory, or a batch flag. `--jobs` is
-    /// one, so that a survey shard of a single file (`--jobs N FILE`) still writes its line with
-    /// its `source`.
+    /// Whether the output is NDJSON (or, with `--format geojson`, one streamed FeatureCollection):
+    /// several inputs, a directory, or a batch flag. `--jobs` is one, so that a survey shard of a
+    /// single file (`--jobs N FILE`) still writes its line with its `source`.
     pub fn is_batch(&self) -> bool {
         self.ndjson
             || self.summary
@@ -224,6 +272,8 @@ pub(crate) struct Analysis {
     /// Each report on two threads (one input), or on its caller's alone (a batch worker, so
     /// that `--jobs N` keeps N cores busy, not N plus the PSD threads).
     two_threads: bool,
+    /// `Some(step)` for `--format geojson`.
+    pub(crate) geo_step_m: Option<f64>,
 }
 
 impl Analysis {
@@ -234,11 +284,42 @@ impl Analysis {
         if let Some(v) = &args.vehicle {
             query.settings.vehicle = Some(vehicle_arg(v)?);
         }
+        // The same output rule as over HTTP: geo_step_m only with GeoJSON, checked once.
+        let output = crate::output::OutputQuery {
+            format: (args.format == CliFormat::Geojson)
+                .then_some(crate::output::OutputFormat::Geojson),
+            geo_step_m: args.geo_step_m,
+            ..Default::default()
+        };
+        let geo_step_m = match Output::resolve(&output, &Accept::parse(None))? {
+            Output::GeoJson { step_m } => Some(step_m),
+            _ => None,
+        };
         Ok(Self {
             query,
             max_samples: args.max_samples,
             two_threads,
+            geo_step_m,
         })
+    }
+
+    /// The GeoJSON features of one input (see [`Analysis::report`]), named by `source`.
+    ///
+    /// # Errors
+    /// As [`Analysis::report`]; an input without coordinates, naming `lat`.
+    pub(crate) fn features(
+        &self,
+        input: &mut dyn Read,
+        len: Option<u64>,
+        step_m: f64,
+        source: &str,
+    ) -> Result<Vec<geojson::Feature>, CliError> {
+        let inputs = self.inputs(input, len)?;
+        let output = Output::GeoJson { step_m };
+        output.check_route(inputs.route.as_ref())?;
+        let report = inputs.analyze()?;
+        let route = inputs.route.as_ref().expect("checked above");
+        Ok(crate::geo::features(&report, route, step_m, source))
     }
 
     /// The report of one input (`len` bytes long, when known), through the one request path: a
@@ -252,6 +333,11 @@ impl Analysis {
         input: &mut dyn Read,
         len: Option<u64>,
     ) -> Result<Report, CliError> {
+        Ok(self.inputs(input, len)?.analyze()?)
+    }
+
+    /// One input read through the one request path, not yet analysed.
+    fn inputs(&self, input: &mut dyn Read, len: Option<u64>) -> Result<AnalysisInputs, CliError> {
         let (query, max_samples) = (&self.query, self.max_samples);
         let mut chunk = vec![0u8; CHUNK];
         let first = read_some(input, &mut chunk).map_err(CliError::from_io)?;
@@ -277,7 +363,7 @@ impl Analysis {
             AnalysisInputs::from_upload(reader, None, query, max_samples)?
         };
         inputs.options.two_threads = self.two_threads;
-        Ok(inputs.analyze()?)
+        Ok(inputs)
     }
 }
 
@@ -335,6 +421,15 @@ fn query_of(args: &AnalyzeArgs) -> Result<UploadQuery, InvalidInput> {
             .map(|u| IriUnits::parse("iri_units", u))
             .transpose()?,
         psd_segment_m: args.psd_segment_m,
+        lat: args.lat.clone(),
+        lon: args.lon.clone(),
+        condition_thresholds: args.condition_thresholds.clone(),
+        condition_unit: args
+            .condition_unit
+            .as_deref()
+            .map(|u| IriUnits::parse("condition_unit", u))
+            .transpose()?,
+        condition_names: args.condition_names.clone(),
         ..UploadQuery::default()
     })
 }

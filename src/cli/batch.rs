@@ -10,6 +10,12 @@
 //!   for the same bytes ([`AppError::problem`], the one map from failure to problem). The batch goes
 //!   on past a bad input and ends with [`CliError::Batch`] (exit 2).
 //!
+//! * With `--format geojson` the output is one RFC 7946 FeatureCollection for the whole batch,
+//!   written by the `geojson` crate's `FeatureWriter` as each input's features arrive (in input
+//!   order, never collected), every feature with its input's `source`; a failed input (one
+//!   without coordinates among them) writes its error line to stderr instead, and the batch ends
+//!   with [`CliError::Batch`] as above.
+//!
 //! The pool is `std::thread::scope` and two channels rather than rayon: the lines must leave in
 //! input order as they complete, with at most 2 x jobs inputs handed out past the last line written
 //! (jobs being analysed, the others' lines waiting in the reorder buffer: memory bounded by jobs x
@@ -73,6 +79,12 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
     }
     // Every input's flags are the same: a bad flag is refused once, before any input is read.
     let analysis = Analysis::new(args, false)?;
+    if analysis.geo_step_m.is_some() && (args.summary || args.ndjson) {
+        return Err(CliError::Usage(
+            "--format geojson writes one FeatureCollection; --summary and --ndjson are for NDJSON"
+                .into(),
+        ));
+    }
     let inputs = inputs(&args.files);
     let jobs = match args.jobs {
         Some(j) => j as usize,
@@ -95,7 +107,8 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
     };
 
     let (work_tx, work_rx) = channel::<usize>();
-    let (done_tx, done_rx) = channel::<(usize, Vec<u8>, bool)>();
+    let (done_tx, done_rx) = channel::<(usize, Piece, bool)>();
+    let geo = analysis.geo_step_m;
     let work_rx = Mutex::new(work_rx);
     let written = std::thread::scope(|scope| {
         for _ in 0..jobs {
@@ -106,8 +119,14 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
                 // others on the lock: the same thing.
                 let next = work_rx.lock().map(|rx| rx.recv());
                 let Ok(Ok(i)) = next else { break };
-                let (line, ok) = line(analysis, &inputs[i], args.summary);
-                if done_tx.send((i, line, ok)).is_err() {
+                let (piece, ok) = match geo {
+                    Some(step_m) => features(analysis, &inputs[i], step_m),
+                    None => {
+                        let (line, ok) = line(analysis, &inputs[i], args.summary);
+                        (Piece::Line(line), ok)
+                    }
+                };
+                if done_tx.send((i, piece, ok)).is_err() {
                     break;
                 }
             });
@@ -115,7 +134,39 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
         drop(done_tx);
         // Owns `work_tx`: on any return (the end, or an output error) the workers' channel
         // closes, so they finish their input and stop, and the scope ends.
-        write_in_order(work_tx, &done_rx, inputs.len(), 2 * jobs, out, &progress)
+        match geo {
+            None => write_in_order(
+                work_tx,
+                &done_rx,
+                inputs.len(),
+                2 * jobs,
+                &progress,
+                |p, _| match p {
+                    Piece::Line(line) => out.write_all(&line),
+                    Piece::Features(_) => unreachable!("NDJSON workers send lines"),
+                },
+            ),
+            Some(_) => {
+                let mut collection = crate::geo::Collection::new(&mut *out);
+                let failed = write_in_order(
+                    work_tx,
+                    &done_rx,
+                    inputs.len(),
+                    2 * jobs,
+                    &progress,
+                    |p, _| {
+                        match p {
+                            Piece::Features(f) => collection.write(&f),
+                            // A failed input: its error line on stderr, the collection goes on.
+                            Piece::Line(line) => std::io::stderr().write_all(&line),
+                        }
+                    },
+                )?;
+                collection.finish()?;
+                out.write_all(b"\n")?;
+                Ok(failed)
+            }
+        }
     });
     progress.finish_and_clear();
     let failed = written?;
@@ -139,11 +190,11 @@ pub(super) fn run(args: &AnalyzeArgs, out: &mut impl Write) -> Result<(), CliErr
 /// failed inputs.
 fn write_in_order(
     work: Sender<usize>,
-    done: &Receiver<(usize, Vec<u8>, bool)>,
+    done: &Receiver<(usize, Piece, bool)>,
     n: usize,
     window: usize,
-    out: &mut impl Write,
     progress: &ProgressBar,
+    mut write: impl FnMut(Piece, bool) -> std::io::Result<()>,
 ) -> Result<usize, CliError> {
     let (mut sent, mut next, mut failed) = (0, 0, 0);
     let mut waiting = BTreeMap::new();
@@ -154,8 +205,8 @@ fn write_in_order(
         }
         let (i, line, ok) = done.recv().expect("every input handed out is answered");
         waiting.insert(i, (line, ok));
-        while let Some((line, ok)) = waiting.remove(&next) {
-            out.write_all(&line)?;
+        while let Some((piece, ok)) = waiting.remove(&next) {
+            write(piece, ok)?;
             if !ok {
                 failed += 1;
                 progress.set_message(format!("{failed} failed"));
@@ -165,6 +216,40 @@ fn write_in_order(
         }
     }
     Ok(failed)
+}
+
+/// What a worker hands the writer: an NDJSON line (a report's, or an error's), or an input's
+/// GeoJSON features.
+enum Piece {
+    Line(Vec<u8>),
+    Features(Vec<geojson::Feature>),
+}
+
+/// One input's GeoJSON features, or its error line (for stderr) and `false`.
+fn features(analysis: &Analysis, input: &Input, step_m: f64) -> (Piece, bool) {
+    let source = input.path().to_string_lossy();
+    let got = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match input {
+        Input::Unlisted(_, e) => Err(AppError::BadRequest(format!("could not be listed: {e}"))),
+        Input::File(path) => open(path)
+            .and_then(|(mut i, len)| analysis.features(&mut i, len, step_m, &source))
+            .map_err(|e| match e {
+                CliError::Request(e) => AppError::from(e),
+                e => AppError::BadRequest(format!("could not be read: {e}")),
+            }),
+    }))
+    .unwrap_or_else(|_| Err(AppError::Internal("the analysis panicked".into())));
+    match got {
+        Ok(f) => (Piece::Features(f), true),
+        Err(e) => {
+            let mut line = serde_json::to_vec(&ErrorLine {
+                source: &source,
+                error: &e.problem(),
+            })
+            .expect("a problem serialises");
+            line.push(b'\n');
+            (Piece::Line(line), false)
+        }
+    }
 }
 
 /// One input's NDJSON line (with its newline), and whether it is a report rather than an error.
@@ -281,7 +366,7 @@ mod tests {
                     most = most.max(held.len());
                     for i in held.into_iter().rev() {
                         done_tx
-                            .send((i, format!("{i}\n").into_bytes(), i % 2 == 0))
+                            .send((i, Piece::Line(format!("{i}\n").into_bytes()), i % 2 == 0))
                             .unwrap();
                     }
                 }
@@ -293,8 +378,11 @@ mod tests {
                 &done_rx,
                 n,
                 window,
-                &mut out,
                 &ProgressBar::hidden(),
+                |p, _| match p {
+                    Piece::Line(l) => out.write_all(&l),
+                    Piece::Features(_) => unreachable!(),
+                },
             )
             .unwrap();
             let most = worker.join().unwrap();

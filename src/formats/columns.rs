@@ -1,8 +1,9 @@
 //! Which columns of a table are the stations and the tracks: `station=` and `tracks=` by header
 //! name or 1-based index, or the default (first column stations, the rest tracks) held to names
-//! that look like elevations.
+//! that look like elevations; `lat=` and `lon=` (or a header's `lat`, `latitude`, `lon`, `lng`,
+//! `longitude`, any case) the coordinates, which are never tracks.
 
-use super::{ReadOptions, Table};
+use super::{ReadOptions, RowLines, Table};
 use crate::spectral::report::ProfileColumns;
 use crate::spectral::InvalidInput;
 use serde::Deserialize;
@@ -126,6 +127,21 @@ fn looks_like_elevation(name: &str) -> bool {
         })
 }
 
+/// Header names (case-insensitive, trimmed) that are a latitude column.
+pub const LAT_NAMES: &[&str] = &["lat", "latitude"];
+/// Header names (case-insensitive, trimmed) that are a longitude column.
+pub const LON_NAMES: &[&str] = &["lon", "lng", "longitude"];
+
+/// The coordinate columns chosen, moved out of the table.
+#[derive(Debug)]
+pub(crate) struct Coordinates {
+    pub lat: Vec<f64>,
+    pub lon: Vec<f64>,
+    /// 0-based columns in the table.
+    pub lat_column: usize,
+    pub lon_column: usize,
+}
+
 /// The columns chosen, moved out of the table.
 #[derive(Debug)]
 pub(crate) struct Chosen {
@@ -136,6 +152,9 @@ pub(crate) struct Chosen {
     pub track_columns: Vec<usize>,
     pub names: ProfileColumns,
     pub missing: Vec<(usize, usize)>,
+    pub coordinates: Option<Coordinates>,
+    /// The line of each row, for a refusal of a coordinate.
+    pub lines: RowLines,
 }
 
 pub(crate) fn choose(mut table: Table, opts: &ReadOptions) -> Result<Chosen, InvalidInput> {
@@ -186,11 +205,86 @@ pub(crate) fn choose(mut table: Table, opts: &ReadOptions) -> Result<Chosen, Inv
             }
         }
     };
+    // Latitude and longitude: as lat= / lon= say, else by the header's names; both or neither.
+    let by_name = |names: &[&str]| -> Vec<usize> {
+        if !named {
+            return Vec::new();
+        }
+        (0..n)
+            .filter(|&c| {
+                let h = table.names[c].trim();
+                names.iter().any(|w| h.eq_ignore_ascii_case(w))
+            })
+            .collect()
+    };
+    let pick = |field: &str, given: &Option<ColumnRef>, names: &[&str]| match given {
+        Some(r) => resolve(field, r).map(Some),
+        None => match by_name(names)[..] {
+            [] => Ok(None),
+            [c] => Ok(Some(c)),
+            _ => Err(InvalidInput::new(
+                field,
+                names.join(" / "),
+                format!("names more than one column of the header; choose one with {field}="),
+            )),
+        },
+    };
+    let lat = pick("lat", &opts.lat, LAT_NAMES)?;
+    let lon = pick("lon", &opts.lon, LON_NAMES)?;
+    let coordinates = match (lat, lon) {
+        (None, None) => None,
+        (Some(a), Some(o)) if a == o => {
+            return Err(InvalidInput::new(
+                "lon",
+                o + 1,
+                "is the latitude column: latitude and longitude are two columns",
+            ))
+        }
+        (Some(a), Some(o)) => Some((a, o)),
+        (Some(_), None) => {
+            return Err(InvalidInput::new(
+                "lon",
+                "absent",
+                format!(
+                    "a latitude column needs a longitude column: name one {} in the header, or give lon=",
+                    LON_NAMES.join(", ")
+                ),
+            ))
+        }
+        (None, Some(_)) => {
+            return Err(InvalidInput::new(
+                "lat",
+                "absent",
+                format!(
+                    "a longitude column needs a latitude column: name one {} in the header, or give lat=",
+                    LAT_NAMES.join(", ")
+                ),
+            ))
+        }
+    };
+    let is_coordinate = |c: usize| coordinates.is_some_and(|(a, o)| c == a || c == o);
+    let coordinate_name = |c: usize| {
+        if coordinates.is_some_and(|(a, _)| a == c) {
+            "the latitude column"
+        } else {
+            "the longitude column"
+        }
+    };
     let station = match &opts.station {
         Some(r) => Some(resolve("station", r)?),
         None if n == 1 => None,
         None => Some(0),
     };
+    if let Some(c) = station.filter(|&c| is_coordinate(c)) {
+        return Err(InvalidInput::new(
+            "station",
+            c + 1,
+            format!(
+                "is {}: name the station column with station=",
+                coordinate_name(c)
+            ),
+        ));
+    }
     let tracks: Vec<usize> = match &opts.tracks {
         Some(list) => list
             .iter()
@@ -198,7 +292,9 @@ pub(crate) fn choose(mut table: Table, opts: &ReadOptions) -> Result<Chosen, Inv
             .map(|(i, r)| resolve(&format!("tracks[{i}]"), r))
             .collect::<Result<_, _>>()?,
         None => {
-            let t: Vec<usize> = (0..n).filter(|&c| Some(c) != station).collect();
+            let t: Vec<usize> = (0..n)
+                .filter(|&c| Some(c) != station && !is_coordinate(c))
+                .collect();
             if named {
                 if let Some(&bad) = t.iter().find(|&&c| !looks_like_elevation(&table.names[c])) {
                     let good: Vec<&str> = t
@@ -240,6 +336,13 @@ pub(crate) fn choose(mut table: Table, opts: &ReadOptions) -> Result<Chosen, Inv
                 "is the station column",
             ));
         }
+        if is_coordinate(c) {
+            return Err(InvalidInput::new(
+                format!("tracks[{i}]"),
+                c + 1,
+                format!("is {}, not an elevation", coordinate_name(c)),
+            ));
+        }
         if tracks[..i].contains(&c) {
             return Err(InvalidInput::new(
                 format!("tracks[{i}]"),
@@ -258,6 +361,8 @@ pub(crate) fn choose(mut table: Table, opts: &ReadOptions) -> Result<Chosen, Inv
     let names = ProfileColumns {
         station: station.map(name),
         tracks: tracks.iter().map(|&c| name(c)).collect(),
+        lat: coordinates.map(|(a, _)| name(a)),
+        lon: coordinates.map(|(_, o)| name(o)),
     };
     Ok(Chosen {
         station: station.map(|c| std::mem::take(&mut table.columns[c])),
@@ -269,5 +374,12 @@ pub(crate) fn choose(mut table: Table, opts: &ReadOptions) -> Result<Chosen, Inv
         track_columns: tracks,
         names,
         missing: table.missing,
+        coordinates: coordinates.map(|(a, o)| Coordinates {
+            lat: std::mem::take(&mut table.columns[a]),
+            lon: std::mem::take(&mut table.columns[o]),
+            lat_column: a,
+            lon_column: o,
+        }),
+        lines: table.lines,
     })
 }

@@ -33,9 +33,10 @@ pub mod upload;
 
 pub use columns::{parse_column_list, ColumnRef, NOT_ELEVATION_WORDS};
 pub use missing::{GAP_TOLERANCE, MAX_GAP_M};
-pub use text::{Table, TextReader};
+pub use text::{RowLines, Table, TextReader};
 
 use crate::spectral::report::ProfileColumns;
+use crate::spectral::route::Route;
 use crate::spectral::{DistanceUnits, InvalidInput, Profile, ProfileError, TooManySamples, Units};
 pub(crate) use fields::is_blank;
 pub(crate) use number::parse_number;
@@ -134,8 +135,13 @@ pub struct ReadOptions {
     pub missing: Missing,
     /// The station column (default: the first, unless the table has one column).
     pub station: Option<ColumnRef>,
-    /// The elevation columns, one per track (default: every column but the station's).
+    /// The elevation columns, one per track (default: every column but the station's and the
+    /// coordinates').
     pub tracks: Option<Vec<ColumnRef>>,
+    /// The latitude column (WGS 84 degrees); default the header's `lat` or `latitude`.
+    pub lat: Option<ColumnRef>,
+    /// The longitude column (WGS 84 degrees); default the header's `lon`, `lng` or `longitude`.
+    pub lon: Option<ColumnRef>,
 }
 
 impl ReadOptions {
@@ -164,6 +170,8 @@ pub struct TableProfile {
     pub columns: ProfileColumns,
     /// For `Report.warnings` (the count of missing values filled).
     pub warnings: Vec<String>,
+    /// Where the profile lies, when the table has latitude and longitude columns.
+    pub route: Option<Route>,
 }
 
 /// [`table_to_upload`]'s profile alone (its columns and warnings dropped), with the default
@@ -204,6 +212,13 @@ pub fn table_to_upload(
     let start_m = opts.start_m.unwrap_or(0.0) * metres;
     let names = chosen.names;
     let mut tracks = chosen.tracks;
+    let mut track_columns = chosen.track_columns;
+    let coordinates = chosen.coordinates;
+    if let Some(c) = &coordinates {
+        // Filled as any column (missing=interpolate), then taken back.
+        tracks.extend([c.lat.clone(), c.lon.clone()]);
+        track_columns.extend([c.lat_column, c.lon_column]);
+    }
     let mut warnings = Vec::new();
     let uniform = |dx| missing::Stations::Uniform { start: start_m, dx };
     let stations = match (&chosen.station, spacing_m) {
@@ -215,7 +230,7 @@ pub fn table_to_upload(
         let filled = missing::fill(
             stations,
             &mut tracks,
-            &chosen.track_columns,
+            &track_columns,
             chosen.station_column,
             &chosen.missing,
         )?;
@@ -227,6 +242,29 @@ pub fn table_to_upload(
             ));
         }
     }
+    let route = match coordinates {
+        None => None,
+        Some(c) => {
+            let lon = tracks.pop().expect("pushed above");
+            let lat = tracks.pop().expect("pushed above");
+            let n = lat.len();
+            let stations_m = match (&chosen.station, spacing_m) {
+                (Some(x), _) => x.clone(),
+                (None, Some(dx)) => (0..n).map(|i| start_m + i as f64 * dx).collect(),
+                (None, None) => Vec::new(),
+            };
+            let lines = &chosen.lines;
+            let line_of = |row: usize, is_lat: bool| {
+                let column = if is_lat { c.lat_column } else { c.lon_column };
+                format!("line {}, column {}", lines.line_of(row), column + 1)
+            };
+            if stations_m.is_empty() {
+                None
+            } else {
+                Some(Route::new(stations_m, lat, lon, line_of)?)
+            }
+        }
+    };
     let Some(stations) = chosen.station else {
         let Some(dx) = spacing_m else {
             return Err(InvalidInput::new(
@@ -241,6 +279,7 @@ pub fn table_to_upload(
             profile,
             columns: names,
             warnings,
+            route,
         });
     };
     let profile = Profile::from_stations(&stations, tracks, spacing_m, opts.units, max_samples)
@@ -255,6 +294,7 @@ pub fn table_to_upload(
         profile,
         columns: names,
         warnings,
+        route,
     })
 }
 

@@ -33,6 +33,42 @@ pub struct Table {
     /// With `missing=interpolate`, every row holding a missing cell (a NaN in `columns`) as
     /// (row index, line number), in order. Empty otherwise: a missing cell is then refused.
     pub missing: Vec<(usize, usize)>,
+    /// The line each row was read from, to name it in a refusal made after the reading (an
+    /// out-of-range coordinate).
+    pub lines: RowLines,
+}
+
+/// The line of every row, kept as the rows where the count of lines jumps (after a header, a
+/// comment, a blank line, a quoted field over several lines): one comparison a row on the
+/// per-line path and one a batch on the block path, and nothing stored for a plain file but its
+/// first row.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct RowLines {
+    /// (row, line) where row's line is not the line after the previous row's, in row order.
+    jumps: Vec<(usize, usize)>,
+}
+
+impl RowLines {
+    /// Rows from `row` on read on the lines from `line` on, one a line.
+    #[inline]
+    fn push(&mut self, row: usize, line: usize) {
+        match self.jumps.last() {
+            Some(&(r, l)) if l + (row - r) == line => {}
+            _ => self.jumps.push((row, line)),
+        }
+    }
+
+    /// The 1-based line of data row `row` (0-based); 0 when no row was read.
+    pub fn line_of(&self, row: usize) -> usize {
+        let i = self.jumps.partition_point(|(r, _)| *r <= row);
+        match i {
+            0 => 0,
+            _ => {
+                let (r, l) = self.jumps[i - 1];
+                l + (row - r)
+            }
+        }
+    }
 }
 
 /// The decimal separator, once known.

@@ -11,6 +11,7 @@ use super::erd::{ErdReader, ERD_MAGIC};
 use super::opencrg::{self, MAX_CRG_BYTES};
 use super::{table_to_upload, ReadOptions, TableOptions, TextReader, UploadError, BOM};
 use crate::spectral::report::ProfileColumns;
+use crate::spectral::route::Route;
 use crate::spectral::{InvalidInput, Profile, ProfileError};
 
 /// Bytes held back to decide the format (a CRG or ERD first line starts within them).
@@ -50,6 +51,8 @@ pub struct Upload {
     /// For the response's `warnings` (e.g. a CRG section trimmed at its NaN ends, missing values
     /// filled).
     pub warnings: Vec<String>,
+    /// Where the profile lies, when delimited text has latitude and longitude columns.
+    pub route: Option<Route>,
 }
 
 /// Why an upload did not become a profile.
@@ -189,6 +192,7 @@ impl UploadReader {
                     format: Format::Text,
                     columns: Some(table.columns),
                     warnings: table.warnings,
+                    route: table.route,
                 })
             }
             State::Erd(r) => Ok(Upload {
@@ -196,6 +200,7 @@ impl UploadReader {
                 format: Format::Erd,
                 columns: None,
                 warnings: Vec::new(),
+                route: None,
             }),
             State::Crg(buf) => {
                 let crg = opencrg::read_crg(&buf, options.crg_v_m.as_deref(), self.max_samples)?;
@@ -204,6 +209,7 @@ impl UploadReader {
                     format: Format::OpenCrg,
                     columns: None,
                     warnings: crg.warnings,
+                    route: None,
                 })
             }
         }
@@ -216,6 +222,8 @@ fn refuse_text_options(read: &ReadOptions, format: Option<Format>) -> Result<(),
     let given = [
         ("station", read.station.is_some()),
         ("tracks", read.tracks.is_some()),
+        ("lat", read.lat.is_some()),
+        ("lon", read.lon.is_some()),
         ("decimal", read.decimal != super::Decimal::Auto),
         ("delimiter", read.delimiter.is_some()),
         ("missing", read.missing != super::Missing::Error),

@@ -8,6 +8,7 @@ use super::docs::UploadProblems;
 use super::error::AppError;
 use super::{json_bytes, AppState};
 use crate::formats::upload::UploadReader;
+use crate::geo::GeoJsonCollection;
 use crate::output::{Accept, Output, OutputQuery};
 use crate::request::{
     split_query, AnalysisInputs, AnalysisRequest, AnalysisSettings, QueryOptions, UploadQuery,
@@ -128,9 +129,17 @@ impl utoipa::ToSchema for AnalysisJson {
     responses(
         (status = 200, description = "The analysis: the report as JSON (`include=` shapes it: \
             `summary`, or a list of sections), or with `table=` and `Accept: text/csv` one of its \
-            tables as CSV (a header row with the unit in each column name)",
+            tables as CSV (a header row with the unit in each column name), or with \
+            `format=geojson` or `Accept: application/geo+json` (a text upload with `lat` and `lon` \
+            columns) an RFC 7946 FeatureCollection: a LineString per IRI segment (properties \
+            `kind`: `iri_segment`, `source`, `start_m`, `end_m`, `m_per_km`, `in_per_mi`, \
+            `condition`) and per localized-roughness area (`kind`: `localized_roughness`, \
+            `start_m`, `end_m`, `length_m`, `max_m_per_km`, `max_in_per_mi`, \
+            `threshold_m_per_km`, `base_length_m`), positions `[longitude, latitude]` in WGS 84 \
+            degrees",
             content(
                 (AnalysisJson = "application/json"),
+                (GeoJsonCollection = "application/geo+json"),
                 (String = "text/csv", example = json!("spatial_frequency_cpm,gd_m3\n0.0,1.2e-9\n0.0078125,0.00034\n")),
             )
         ),
@@ -210,15 +219,30 @@ impl Upload {
 /// The answer of an analysis: its body, as `output` asked, and the samples analysed (all tracks).
 struct Answer {
     body: Vec<u8>,
-    table: Option<tables::TableKind>,
+    /// `None` for JSON.
+    kind: Option<Kind>,
     samples: usize,
+}
+
+/// An answer other than the JSON report.
+enum Kind {
+    Table(tables::TableKind),
+    GeoJson,
 }
 
 impl IntoResponse for Answer {
     fn into_response(self) -> Response {
-        let mut res = match self.table {
+        let mut res = match self.kind {
             None => json_bytes(self.body),
-            Some(kind) => {
+            Some(Kind::GeoJson) => (
+                [(
+                    header::CONTENT_TYPE,
+                    HeaderValue::from_static("application/geo+json"),
+                )],
+                self.body,
+            )
+                .into_response(),
+            Some(Kind::Table(kind)) => {
                 let file = format!("attachment; filename=\"{}.csv\"", kind.name());
                 (
                     [
@@ -236,7 +260,7 @@ impl IntoResponse for Answer {
                     .into_response()
             }
         };
-        // The same URL answers JSON or CSV by the Accept header: caches must know.
+        // The same URL answers JSON, CSV or GeoJSON by the Accept header: caches must know.
         res.headers_mut()
             .insert(header::VARY, HeaderValue::from_static("accept"));
         res
@@ -254,15 +278,25 @@ fn analyse(
 ) -> Result<Answer, AppError> {
     let inputs = upload.into_inputs(query, max_samples)?;
     output.check(&inputs.options)?;
+    output.check_route(inputs.route.as_ref())?;
     let report = inputs.analyze()?;
     let internal = |e: serde_json::Error| AppError::Internal(e.to_string());
-    let (body, table) = match output {
+    let (body, kind) = match output {
         Output::Json(include) => (summary::to_json(&report, include).map_err(internal)?, None),
-        Output::Table(kind) => (tables::table(*kind, &report)?.into_bytes(), Some(*kind)),
+        Output::Table(kind) => (
+            tables::table(*kind, &report)?.into_bytes(),
+            Some(Kind::Table(*kind)),
+        ),
+        Output::GeoJson { step_m } => {
+            let route = inputs.route.as_ref().expect("checked by check_route");
+            let body = crate::geo::to_bytes(&report, route, *step_m, "upload")
+                .map_err(|e| AppError::Internal(e.to_string()))?;
+            (body, Some(Kind::GeoJson))
+        }
     };
     Ok(Answer {
         body,
-        table,
+        kind,
         samples: inputs.samples(),
     })
 }
@@ -273,7 +307,8 @@ pub(crate) fn parse_query(
     query: Option<&str>,
     headers: &HeaderMap,
 ) -> Result<(Output, UploadQuery), AppError> {
-    let (output, rest): (OutputQuery, _) = split_query(query, &["table", "include"])?;
+    let (output, rest): (OutputQuery, _) =
+        split_query(query, &["table", "include", "format", "geo_step_m"])?;
     let accept = headers
         .get(header::ACCEPT)
         .map(|v| v.to_str().unwrap_or("*/*"));

@@ -32,7 +32,7 @@ pub mod schema;
 pub mod sweep;
 pub mod vehicle;
 
-pub use iri::{ContinuousInput, IriInput, RoughnessInput};
+pub use iri::{ConditionInput, ContinuousInput, IriInput, RoughnessInput};
 pub use json::parse_json;
 pub use options::{AnalysisRequest, AnalysisSettings, FrequencyInput, SegmentInput, GIVEN_TWICE};
 pub use profile::ProfileInput;
@@ -44,6 +44,7 @@ pub use vehicle::{AxleParameters, VehicleParameters, VehicleSpec};
 use crate::formats::upload::{ReadError, UploadReader};
 use crate::formats::{table_to_upload, Table, UploadError};
 use crate::spectral::report::ProfileColumns;
+use crate::spectral::route::Route;
 use crate::spectral::{
     analyze, AnalysisOptions, HalfCar, InvalidInput, Profile, ProfileError, Report, TooManySamples,
 };
@@ -104,6 +105,9 @@ pub struct AnalysisInputs {
     /// What reading the upload warns of (missing values filled), put first in the report's
     /// `warnings`.
     pub warnings: Vec<String>,
+    /// Where the profile lies, when a text upload has latitude and longitude columns (for the
+    /// GeoJSON answer).
+    pub route: Option<Route>,
 }
 
 impl AnalysisInputs {
@@ -154,7 +158,9 @@ impl AnalysisInputs {
     ) -> Result<Self, RequestError> {
         let upload = table_to_upload(table, &query.table, &query.read, max_samples)?;
         let (profile, columns) = (upload.profile, Some(upload.columns));
-        Self::read(profile, columns, upload.warnings, body, query, max_samples)
+        let mut inputs = Self::read(profile, columns, upload.warnings, body, query, max_samples)?;
+        inputs.route = upload.route;
+        Ok(inputs)
     }
 
     /// An upload (delimited text, ERD or OpenCRG, its format detected from the content) fed to
@@ -179,7 +185,9 @@ impl AnalysisInputs {
     ) -> Result<Self, RequestError> {
         let upload = reader.finish()?;
         let (profile, columns) = (upload.profile, upload.columns);
-        Self::read(profile, columns, upload.warnings, body, query, max_samples)
+        let mut inputs = Self::read(profile, columns, upload.warnings, body, query, max_samples)?;
+        inputs.route = upload.route;
+        Ok(inputs)
     }
 
     /// A profile read from an upload, with the columns and warnings of its reading, and the
@@ -216,6 +224,7 @@ impl AnalysisInputs {
             options,
             columns: None,
             warnings: Vec::new(),
+            route: None,
         })
     }
 

@@ -6,7 +6,7 @@ use super::profile::ProfileInput;
 use super::schema::optional_speeds_schema;
 use super::sweep::{resolve_speeds, ComfortInput, SpeedRangeInput};
 use super::vehicle::VehicleSpec;
-use crate::spectral::iri::IriUnits;
+use crate::spectral::iri::{ConditionScheme, IriUnits};
 use crate::spectral::psd::PsdOptions;
 use crate::spectral::response::{FrequencyGrid, Scale, Speeds};
 use crate::spectral::{AnalysisOptions, HalfCar, InvalidInput};
@@ -106,12 +106,21 @@ impl AnalysisSettings {
             psd: PsdOptions {
                 segment_length_m: self.psd.and_then(|p| p.segment_length_m),
             },
-            iri_segment_length_m: self.iri.and_then(|i| i.segment_length_m),
+            iri_segment_length_m: self.iri.as_ref().and_then(|i| i.segment_length_m),
             iri_roughness: self
                 .iri
+                .as_ref()
                 .and_then(|i| i.localized_roughness)
                 .map(|r| r.options()),
-            iri_continuous: self.iri.and_then(|i| i.continuous).map(|c| c.options()),
+            iri_continuous: self
+                .iri
+                .as_ref()
+                .and_then(|i| i.continuous)
+                .map(|c| c.options()),
+            condition: match self.iri.as_ref().and_then(|i| i.condition.as_ref()) {
+                None => ConditionScheme::default(),
+                Some(c) => c.resolve()?,
+            },
             iri_units: self.iri_units.unwrap_or_default(),
             speeds,
             frequency,

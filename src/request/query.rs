@@ -1,7 +1,7 @@
 //! The query string of an upload (delimited text, ERD or OpenCRG; plain or multipart), which the
 //! CLI's flags also fill: how to read the upload, and the analysis options as `key=value` pairs.
 
-use super::iri::{ContinuousInput, IriInput, RoughnessInput};
+use super::iri::{ConditionInput, ContinuousInput, IriInput, RoughnessInput};
 use super::options::{AnalysisSettings, FrequencyInput, SegmentInput};
 use super::schema::preset_name_schema;
 use super::sweep::{ComfortInput, SpeedRangeInput};
@@ -56,6 +56,13 @@ pub struct UploadQuery {
     /// e.g. `left_mm,right_mm` or `2,3` (default: every column but the station's, refused when a
     /// header name says it is not an elevation: speed, lat, lon, time, gps, ...).
     pub tracks: Option<String>,
+    /// The latitude column (WGS 84 degrees, -90 to 90), by header name or 1-based index
+    /// (default: the header's `lat` or `latitude`, any case). With `lon`, the segments and rough
+    /// areas can be answered as GeoJSON; never a track.
+    pub lat: Option<String>,
+    /// The longitude column (WGS 84 degrees, -180 to 180), by header name or 1-based index
+    /// (default: the header's `lon`, `lng` or `longitude`, any case).
+    pub lon: Option<String>,
     /// Comma-separated speeds (km/h), e.g. `25.6,120`: 1 to 16, each from 1 to 500.
     pub speeds_kmh: Option<String>,
     /// A vehicle preset.
@@ -77,6 +84,16 @@ pub struct UploadQuery {
     pub roughness_threshold_m_per_km: Option<f64>,
     /// `in_per_mi` adds an `in_per_mi` beside every IRI value in m/km (default `m_per_km`).
     pub iri_units: Option<IriUnits>,
+    /// Condition thresholds of the segment IRIs, comma-separated, lowest first, in
+    /// `condition_unit`, e.g. `95,170` (in/mi): 1 to 9, each finite and at least 0, strictly
+    /// increasing; with `condition_unit` and `condition_names` (the JSON `iri.condition`).
+    /// Default: 23 CFR 490.313(b)(1), good < 95 in/mi <= fair <= 170 in/mi < poor.
+    pub condition_thresholds: Option<String>,
+    /// The unit of `condition_thresholds`: `m_per_km` or `in_per_mi`.
+    pub condition_unit: Option<IriUnits>,
+    /// Comma-separated category names, lowest IRI first, one more than the thresholds, e.g.
+    /// `good,fair,poor`: distinct, not blank, at most 32 characters each.
+    pub condition_names: Option<String>,
     /// Welch segment length (m).
     #[param(exclusive_minimum = 0.0)]
     pub psd_segment_m: Option<f64>,
@@ -120,19 +137,18 @@ impl UploadQuery {
     /// How to read the delimited text and which of its columns to use.
     ///
     /// # Errors
-    /// An empty `station`, or an empty `tracks` or item of it.
+    /// An empty `station`, `lat` or `lon`, or an empty `tracks` or item of it.
     pub fn read_options(&self) -> Result<ReadOptions, InvalidInput> {
-        let station = match self.station.as_deref() {
-            None => None,
-            Some(s) if s.trim().is_empty() => {
-                return Err(InvalidInput::new(
-                    "station",
-                    s,
-                    "is empty: give a column's header name or its 1-based index",
-                ))
-            }
-            Some(s) => Some(ColumnRef::parse(s)),
+        let column = |field: &str, given: Option<&str>| match given {
+            None => Ok(None),
+            Some(s) if s.trim().is_empty() => Err(InvalidInput::new(
+                field,
+                s,
+                "is empty: give a column's header name or its 1-based index",
+            )),
+            Some(s) => Ok(Some(ColumnRef::parse(s))),
         };
+        let station = column("station", self.station.as_deref())?;
         Ok(ReadOptions {
             decimal: self.decimal.unwrap_or_default(),
             delimiter: self.delimiter,
@@ -143,6 +159,8 @@ impl UploadQuery {
                 .as_deref()
                 .map(|t| parse_column_list("tracks", t))
                 .transpose()?,
+            lat: column("lat", self.lat.as_deref())?,
+            lon: column("lon", self.lon.as_deref())?,
         })
     }
 
@@ -159,6 +177,8 @@ impl UploadQuery {
             ("missing", self.missing.is_some()),
             ("station", self.station.is_some()),
             ("tracks", self.tracks.is_some()),
+            ("lat", self.lat.is_some()),
+            ("lon", self.lon.is_some()),
         ]
         .into_iter()
         .find_map(|(name, given)| given.then_some(name))
@@ -198,7 +218,7 @@ impl UploadQuery {
                 .clone()
                 .map(|preset| VehicleSpec::Preset { preset }),
             speeds_kmh,
-            iri: self.iri_input(),
+            iri: self.iri_input()?,
             psd: self.psd_segment_m.map(|l| SegmentInput {
                 segment_length_m: Some(l),
             }),
@@ -215,7 +235,10 @@ impl UploadQuery {
 
     /// The `iri` object these parameters make, as its JSON would be: `roughness_base_m` is the
     /// base length of localized roughness and, when `iri_continuous_m` asks for it, of the series.
-    fn iri_input(&self) -> Option<IriInput> {
+    ///
+    /// # Errors
+    /// A `condition_*` parameter without the other two; a threshold that is not a number.
+    fn iri_input(&self) -> Result<Option<IriInput>, InvalidInput> {
         let roughness = (self.roughness_base_m.is_some()
             || self.roughness_threshold_m_per_km.is_some())
         .then_some(RoughnessInput {
@@ -226,13 +249,52 @@ impl UploadQuery {
             base_length_m: self.roughness_base_m,
             step_m: Some(step),
         });
-        (self.iri_segment_m.is_some() || roughness.is_some() || continuous.is_some()).then_some(
-            IriInput {
-                segment_length_m: self.iri_segment_m,
-                continuous,
-                localized_roughness: roughness,
+        let condition = self.condition_input()?;
+        Ok((self.iri_segment_m.is_some()
+            || roughness.is_some()
+            || continuous.is_some()
+            || condition.is_some())
+        .then_some(IriInput {
+            segment_length_m: self.iri_segment_m,
+            continuous,
+            localized_roughness: roughness,
+            condition,
+        }))
+    }
+
+    /// The `iri.condition` the three `condition_*` parameters make: all three, or none.
+    fn condition_input(&self) -> Result<Option<ConditionInput>, InvalidInput> {
+        let given = [
+            ("condition_thresholds", self.condition_thresholds.is_some()),
+            ("condition_unit", self.condition_unit.is_some()),
+            ("condition_names", self.condition_names.is_some()),
+        ];
+        if given.iter().all(|(_, g)| !g) {
+            return Ok(None);
+        }
+        if let Some((missing, _)) = given.iter().find(|(_, g)| !g) {
+            return Err(InvalidInput::new(
+                *missing,
+                "absent",
+                "is needed with the other condition_* parameters: give condition_thresholds, condition_unit and condition_names together",
+            ));
+        }
+        let thresholds = self.condition_thresholds.as_deref().unwrap_or_default();
+        Ok(Some(ConditionInput {
+            thresholds: if thresholds.trim().is_empty() {
+                Vec::new()
+            } else {
+                numbers("condition_thresholds", thresholds)?
             },
-        )
+            unit: self.condition_unit.unwrap_or_default(),
+            names: self
+                .condition_names
+                .as_deref()
+                .unwrap_or_default()
+                .split(',')
+                .map(|n| n.trim().to_string())
+                .collect(),
+        }))
     }
 }
 

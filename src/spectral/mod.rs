@@ -12,6 +12,7 @@
 //! * [`ride`] — the per-speed figures behind every response and sweep row (one solve per frequency).
 //! * [`comfort`] — ISO 2631-1 weightings, weighted RMS at a seat, vibration total value, reactions.
 //! * [`roadholding`] — dynamic tyre load, DLC, contact-loss probability and suspension travel.
+//! * [`route`] — where the profile lies: latitude and longitude along its stations.
 //! * [`sweep`] — speed ranges and their compact table of figures.
 //! * [`report`] — one function that computes the whole analysis of one profile.
 //! * [`synthetic`] — random-phase roads of a given ISO 8608 spectrum, and a small seeded generator
@@ -34,6 +35,7 @@ pub mod report;
 pub mod response;
 pub mod ride;
 pub mod roadholding;
+pub mod route;
 pub mod speeds;
 pub mod sweep;
 pub mod synthetic;

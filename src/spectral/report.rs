@@ -4,8 +4,8 @@ use super::comfort::Comfort;
 use super::halfcar::{self, HalfCar, Mode, Vehicle};
 use super::iri::units::WithUnits;
 use super::iri::{
-    self, ContinuousIri, ContinuousOptions, IriOptions, IriPlan, IriSegment, IriUnits,
-    LocalizedRoughness, ProfileIri, RoughnessOptions, TrackIri,
+    self, ConditionScheme, Conditions, ContinuousIri, ContinuousOptions, IriOptions, IriPlan,
+    IriSegment, IriUnits, LocalizedRoughness, ProfileIri, RoughnessOptions, TrackIri,
 };
 use super::iso8608::{self, Iso8608};
 use super::profile::Profile;
@@ -40,6 +40,8 @@ pub struct AnalysisOptions {
     pub comfort: Comfort,
     /// A range of speeds for the compact `speed_sweep` table; none by default.
     pub speed_sweep: Option<SpeedRange>,
+    /// The condition categories of the segment IRIs (default the FHWA's, 23 CFR 490.313(b)(1)).
+    pub condition: ConditionScheme,
     /// The PSD on a thread of its own beside the IRIs (the default: one report's latency). A
     /// caller that already runs a report on every core (the batch, one input per `--jobs`
     /// worker) sets `false`, so that a report takes one core and N jobs take N.
@@ -59,6 +61,7 @@ impl Default for AnalysisOptions {
             frequency: FrequencyGrid::default(),
             comfort: Comfort::default(),
             speed_sweep: None,
+            condition: ConditionScheme::default(),
             two_threads: true,
         }
     }
@@ -97,6 +100,12 @@ pub struct ProfileColumns {
     pub station: Option<String>,
     /// One per track, in the profile's order.
     pub tracks: Vec<String>,
+    /// The latitude column (WGS 84 degrees), when the upload has coordinates.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lat: Option<String>,
+    /// The longitude column (WGS 84 degrees), when the upload has coordinates.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lon: Option<String>,
 }
 
 /// The IRI of the profile. With several tracks `m_per_km` and `segments` are the MRI (mean of the
@@ -111,7 +120,10 @@ pub struct IriReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub in_per_mi: Option<f64>,
     pub segment_length_m: f64,
+    /// Each with its `condition`.
     pub segments: Vec<IriSegment>,
+    /// The length and percent of the profile in each condition category of `segments`.
+    pub conditions: Conditions,
     /// Each track's IRI, in upload order.
     pub tracks: Vec<TrackIri>,
     /// Mean of the tracks' IRIs; `null` for one track.
@@ -231,7 +243,7 @@ pub fn analyze(
         (iri(), psd())
     };
     let road_psd = road_psd?;
-    let mut iri = summarise_iri(iri, plan.options.segment_length_m);
+    let mut iri = summarise_iri(iri, plan.options.segment_length_m, &options.condition);
     iri.set_units(options.iri_units);
     for (name, lr) in std::iter::once(("the profile", &iri.localized_roughness)).chain(
         iri.tracks
@@ -333,7 +345,7 @@ fn tracks_psd(tracks: &[Vec<f64>], dx: f64, opts: &PsdOptions) -> Result<RoadPsd
 /// The profile's IRI report from each track's run: with one track, that track's figures; with
 /// several, the MRI (mean of the tracks' IRIs and segment IRIs) and the continuous MRI's
 /// localized roughness and series.
-fn summarise_iri(run: ProfileIri, segment_length_m: f64) -> IriReport {
+fn summarise_iri(run: ProfileIri, segment_length_m: f64, scheme: &ConditionScheme) -> IriReport {
     let ProfileIri {
         tracks,
         hri,
@@ -341,11 +353,14 @@ fn summarise_iri(run: ProfileIri, segment_length_m: f64) -> IriReport {
         mri_continuous,
     } = run;
     if tracks.len() == 1 {
+        let mut segments = tracks[0].segments.clone();
+        let conditions = scheme.apply(&mut segments);
         return IriReport {
             m_per_km: tracks[0].m_per_km,
             in_per_mi: None,
             segment_length_m,
-            segments: tracks[0].segments.clone(),
+            segments,
+            conditions,
             localized_roughness: tracks[0].localized_roughness.clone(),
             continuous: tracks[0].continuous.clone(),
             tracks,
@@ -356,17 +371,19 @@ fn summarise_iri(run: ProfileIri, segment_length_m: f64) -> IriReport {
     }
     let count = tracks.len() as f64;
     let mri = tracks.iter().map(|t| t.m_per_km).sum::<f64>() / count;
-    let segments = (0..tracks[0].segments.len())
+    let mut segments: Vec<IriSegment> = (0..tracks[0].segments.len())
         .map(|s| IriSegment {
             m_per_km: tracks.iter().map(|t| t.segments[s].m_per_km).sum::<f64>() / count,
             ..tracks[0].segments[s].clone()
         })
         .collect();
+    let conditions = scheme.apply(&mut segments);
     IriReport {
         m_per_km: mri,
         in_per_mi: None,
         segment_length_m,
         segments,
+        conditions,
         tracks,
         mri_m_per_km: Some(mri),
         mri_in_per_mi: None,

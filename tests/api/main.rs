@@ -11,6 +11,7 @@ mod deploy;
 mod endpoints;
 mod errors;
 mod formats;
+mod geo;
 mod golden;
 mod gzip;
 mod known_answers;

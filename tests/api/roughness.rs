@@ -178,7 +178,8 @@ async fn in_per_mi_is_63_36_times_every_m_per_km() {
         .await
         .json();
     // Without the option no in/mi anywhere; with it, every m/km beside its in/mi.
-    assert!(!plain.to_string().contains("in_per_mi"));
+    // No in/mi figure (the condition scheme's unit may say "in_per_mi": a value, not a figure).
+    assert!(!plain.to_string().contains("in_per_mi\":"));
     let (p, b) = (&plain["iri"], &both["iri"]);
     let k = 63.36; // 1 m/km in in/mi: 1.609344 km/mi / 0.0254 m/in / 1000, exactly.
     let near = |x: &Value, y: f64| {

@@ -67,7 +67,7 @@ fn json_columns(name: &str, report: &Value) -> Columns {
         "bands" => ["center_cpm", "lower_cpm", "upper_cpm", "gd_m3", "bins"]
             .map(|k| (k, field(&report["psd"]["bands"], k)))
             .to_vec(),
-        "iri_segments" => ["start_m", "end_m", "m_per_km", "in_per_mi"]
+        "iri_segments" => ["start_m", "end_m", "m_per_km", "in_per_mi", "condition"]
             .map(|k| (k, field(&iri["segments"], k)))
             .to_vec(),
         "continuous_iri" => ["station_m", "m_per_km", "in_per_mi"]
@@ -156,8 +156,9 @@ fn has_unit(column: &str) -> bool {
         "_s4_hz",
         "_n",
     ];
-    const NO_UNIT: [&str; 5] = [
+    const NO_UNIT: [&str; 6] = [
         "bins",
+        "condition",
         "dlc_front",
         "dlc_rear",
         "contact_loss_probability_front",
@@ -185,6 +186,11 @@ fn assert_table_equals_json(name: &str, csv_text: &str, report: &Value) -> usize
         assert_eq!(rows.len(), values.len(), "{name}.{column}: rows");
         for (i, (row, v)) in rows.iter().zip(values).enumerate() {
             let cell = &row[c];
+            // A text column (the segments' condition) is the JSON's string.
+            if let Some(text) = v.as_str() {
+                assert_eq!(cell, text, "{name}.{column}[{i}]");
+                continue;
+            }
             match v.as_f64() {
                 Some(v) => assert_eq!(
                     cell.parse::<f64>()

@@ -136,6 +136,9 @@ impl TextReader {
             for (column, rows) in self.table.columns.iter_mut().zip(self.plain.batch.iter()) {
                 column.extend_from_slice(&rows[..n]);
             }
+            if n > 0 {
+                self.table.lines.push(rows, self.line + 1);
+            }
             rows += n;
             self.line += n;
             #[cfg(test)]

@@ -154,6 +154,7 @@ impl TextReader {
         for (col, &v) in self.table.columns.iter_mut().zip(&self.fields) {
             col.push(v);
         }
+        self.table.lines.push(row, line);
         Ok(())
     }
 }

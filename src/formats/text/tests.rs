@@ -147,3 +147,48 @@ fn rejections_say_where() {
     );
     assert!(read_text(b"# nothing\n", 2).is_err());
 }
+
+/// The line of every row, whatever is skipped between them (header, comments, blank lines, a
+/// quoted row) and however the text is cut into chunks, on the block path (long
+/// plain runs) and the per-line path alike.
+#[test]
+fn every_row_knows_its_line() {
+    let mut text = String::from("# survey\nx,z\n");
+    let mut want = Vec::new();
+    let mut line = 2;
+    for i in 0..300 {
+        match i {
+            40 => {
+                text.push_str("\n# gap\n");
+                line += 2;
+            }
+            120 => {
+                // A quoted row (the per-line path) after three blank lines.
+                text.push_str("\n\n\n\"120\",\"1\"\n");
+                line += 4;
+                want.push(line);
+                continue;
+            }
+            _ => {}
+        }
+        line += 1;
+        text.push_str(&format!("{i},{}\n", i % 7));
+        want.push(line);
+    }
+    let opts = ReadOptions::default();
+    for size in [1, 7, 64, 4096, text.len()] {
+        let t = read_with_rows(text.as_bytes(), &opts, size);
+        let got: Vec<usize> = (0..t.columns[0].len())
+            .map(|r| t.lines.line_of(r))
+            .collect();
+        assert_eq!(got, want, "chunk size {size}");
+    }
+}
+
+fn read_with_rows(text: &[u8], opts: &ReadOptions, size: usize) -> super::Table {
+    let mut r = TextReader::with_options(1000, opts).unwrap();
+    for chunk in text.chunks(size) {
+        r.feed(chunk).unwrap();
+    }
+    r.finish().unwrap()
+}

@@ -12,12 +12,14 @@
 //! * [`units`] — m/km, and in/mi beside it on request.
 
 pub mod car;
+pub mod condition;
 pub mod grid;
 pub mod run;
 pub mod units;
 pub mod windows;
 
 pub use car::GoldenCar;
+pub use condition::{ConditionScheme, ConditionShare, Conditions};
 pub use run::{profile_iri, IriOptions, IriPlan, ProfileIri};
 pub use units::{IriUnits, IN_PER_MI_PER_M_PER_KM};
 pub use windows::{
@@ -55,6 +57,12 @@ pub struct IriSegment {
     /// `m_per_km` in in/mi, when asked (`iri_units=in_per_mi`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub in_per_mi: Option<f64>,
+    /// The condition category of `m_per_km` (23 CFR 490.313(b)(1) by default: `good` below
+    /// 95 in/mi (1.4994 m/km), `fair` from 95 to 170 in/mi (2.6831 m/km) inclusive, `poor`
+    /// above; or the request's `iri.condition`). On the profile's segments (the MRI's with
+    /// several tracks); absent from each track's own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
 }
 
 /// The IRI of one track: over its whole length, per segment, and its localized roughness, all

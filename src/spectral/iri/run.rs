@@ -365,6 +365,7 @@ fn run(
                         end_m: start + last as f64 * h,
                         m_per_km: 1000.0 * sum / (last - first) as f64,
                         in_per_mi: None,
+                        condition: None,
                     }
                 })
                 .collect();
