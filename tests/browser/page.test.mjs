@@ -82,7 +82,9 @@ test("the page analyses the Sorel profile and shows its IRI, class and charts", 
         const lines = (await readFile(await download.path(), "utf8")).trim().split("\n");
         assert.ok(lines.length > 1, `${table}: ${lines.length} lines`);
         assert.match(lines[0], /^[a-z0-9_,]+$/, `${table} header: ${lines[0]}`);
-        assert.match(lines[1], /^[-0-9.e,]+$/, `${table} first row: ${lines[1]}`);
+        // Numbers, and the segments' condition last (23 CFR 490.313 categories).
+        const row = table === "iri_segments" ? /^[-0-9.e,]+,(good|fair|poor)$/ : /^[-0-9.e,]+$/;
+        assert.match(lines[1], row, `${table} first row: ${lines[1]}`);
       }
       assert.equal(await page.isHidden("#problem"), true);
       assert.deepEqual(errors, []);
@@ -220,6 +222,45 @@ test("custom vehicle parameters: the preset's give its modes, a doubled body mas
       assert.deepEqual(pageErrors, []);
       await page.close();
     }
+  } finally {
+    await browser.close();
+  }
+});
+
+test("a geo-referenced upload draws its route coloured by condition and offers the GeoJSON", async () => {
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: flags });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(String(e)));
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    await page.goto(base + "/");
+    await page.waitForSelector("#vehicle option", { state: "attached" });
+    await page.setInputFiles("#file", `${root}/examples/profiles/geo_route.csv`);
+    await page.selectOption("#units", "mm");
+    await run(page);
+    assert.equal(await page.isHidden("#problem"), true);
+    // The service's own segments and conditions, for the same upload.
+    const text = await readFile(`${root}/examples/profiles/geo_route.csv`);
+    const res = await fetch(base + "/v1/analyses?units=mm", { method: "POST", headers: { "Content-Type": "text/plain" }, body: text });
+    const report = await res.json();
+    const want = report.iri.segments.map((s) => s.condition);
+    const drawn = await page.$$eval("#route polyline", (ls) => ls.map((l) => [l.dataset.condition, l.getAttribute("stroke"), l.getAttribute("points").split(" ").length]));
+    assert.deepEqual(drawn.map((d) => d[0]), want);
+    // Good, fair and poor each in its own colour (the charts' ramp), every segment at least its two ends.
+    const colour = Object.fromEntries(drawn.map((d) => [d[0], d[1]]));
+    assert.equal(colour.good, "rgb(0,158,115)");
+    assert.equal(colour.fair, "rgb(230,159,0)");
+    assert.equal(colour.poor, "rgb(213,94,0)");
+    assert.ok(drawn.every((d) => d[2] >= 2));
+    assert.match(await page.textContent("#conditions td"), /good [0-9.]+ %, fair [0-9.]+ %, poor [0-9.]+ %/);
+    // The download is the service's GeoJSON.
+    const href = await page.getAttribute("#geojson", "href");
+    const geo = await page.evaluate(async (u) => (await fetch(u)).json(), href);
+    assert.equal(geo.type, "FeatureCollection");
+    assert.equal(geo.features.filter((f) => f.properties.kind === "iri_segment").length, want.length);
+    await page.screenshot({ path: `${out}/page-geo.png`, fullPage: true });
+    assert.deepEqual(errors, []);
   } finally {
     await browser.close();
   }

@@ -289,6 +289,11 @@ function summary(report, vehicleName) {
       row(road, ["IRI (in/mi)", fmt(iri.in_per_mi)]).id = "iri-in";
     }
   }
+  // The condition categories of the segments (23 CFR 490.313(b)(1) unless the request gave its own).
+  if (iri.conditions) {
+    const shares = iri.conditions.categories.map((c) => c.name + " " + c.percent.toFixed(1) + " %").join(", ");
+    row(road, ["Condition (" + iri.conditions.scheme.source + ")", shares]).id = "conditions";
+  }
   const iso = report.iso8608;
   if (iso) {
     row(road, ["ISO 8608 class", iso.class]).id = "class";
@@ -354,6 +359,98 @@ function downloads(jsonText, base) {
     });
     box.appendChild(a);
   }
+}
+
+// The condition colours, lowest IRI first, as the charts take them (src/charts/mod.rs,
+// condition_colour): Okabe-Ito bluish green, orange, vermillion; evenly along that ramp for
+// another count of categories.
+const CONDITION_STOPS = [[0, 158, 115], [230, 159, 0], [213, 94, 0]];
+function conditionColour(i, n) {
+  if (n < 2) return "rgb(" + CONDITION_STOPS[0].join(",") + ")";
+  const t = (Math.min(i, n - 1) / (n - 1)) * (CONDITION_STOPS.length - 1);
+  const k = Math.min(Math.floor(t), CONDITION_STOPS.length - 2);
+  const f = t - k;
+  const c = CONDITION_STOPS[k].map((a, j) => Math.round(a + f * (CONDITION_STOPS[k + 1][j] - a)));
+  return "rgb(" + c.join(",") + ")";
+}
+
+const SVG = "http://www.w3.org/2000/svg";
+function svgEl(name, attrs) {
+  const el = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+  return el;
+}
+
+// The route of a geo-referenced profile as an inline SVG sketch: the GeoJSON's segments drawn
+// in an equirectangular projection about the route's mean latitude (no tiles, nothing from the
+// network), each coloured by its condition, with a legend and a 1 km-or-so scale bar.
+function routeSketch(geo, scheme) {
+  const W = 880, H = 440, PAD = 28;
+  const segs = geo.features.filter((f) => f.properties.kind === "iri_segment");
+  const pts = segs.flatMap((f) => f.geometry.coordinates);
+  const lat0 = pts.reduce((a, p) => a + p[1], 0) / pts.length;
+  const kx = Math.cos((lat0 * Math.PI) / 180);
+  const xs = pts.map((p) => p[0] * kx), ys = pts.map((p) => p[1]);
+  const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+  const scale = Math.min((W - 2 * PAD) / (x1 - x0 || 1e-9), (H - 2 * PAD - 40) / (y1 - y0 || 1e-9));
+  const px = (p) => [PAD + (p[0] * kx - x0) * scale, H - PAD - (p[1] - y0) * scale];
+  const svg = svgEl("svg", { viewBox: "0 0 " + W + " " + H, id: "route", role: "img", class: "chart route" });
+  svg.appendChild(svgEl("rect", { x: 0, y: 0, width: W, height: H, fill: "#fff" }));
+  const title = svgEl("title", {});
+  title.textContent = "Route coloured by condition";
+  svg.appendChild(title);
+  const n = scheme.names.length;
+  for (const f of segs) {
+    const i = Math.max(0, scheme.names.indexOf(f.properties.condition));
+    const line = svgEl("polyline", {
+      points: f.geometry.coordinates.map((p) => px(p).map((v) => v.toFixed(1)).join(",")).join(" "),
+      fill: "none", stroke: conditionColour(i, n), "stroke-width": 6, "stroke-linecap": "round",
+      "data-condition": f.properties.condition,
+    });
+    const tip = svgEl("title", {});
+    tip.textContent = f.properties.start_m + "–" + f.properties.end_m + " m: " + fmt(f.properties.m_per_km) + " m/km, " + f.properties.condition;
+    line.appendChild(tip);
+    svg.appendChild(line);
+  }
+  scheme.names.forEach((name, i) => {
+    const y = 20 + 20 * i;
+    svg.appendChild(svgEl("rect", { x: W - 150, y: y - 10, width: 24, height: 10, fill: conditionColour(i, n) }));
+    const t = svgEl("text", { x: W - 118, y, "font-size": 14, "font-family": "sans-serif", fill: "#222" });
+    t.textContent = name;
+    svg.appendChild(t);
+  });
+  // A scale bar: metres per degree of latitude on a 6371 km sphere.
+  const mPerPx = (Math.PI / 180) * 6371000 / scale;
+  const bar = [10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000].find((m) => m / mPerPx > 80) || 10000;
+  const len = bar / mPerPx;
+  svg.appendChild(svgEl("line", { x1: PAD, y1: H - 10, x2: PAD + len, y2: H - 10, stroke: "#222", "stroke-width": 2 }));
+  const t = svgEl("text", { x: PAD + len + 6, y: H - 6, "font-size": 13, "font-family": "sans-serif", fill: "#222" });
+  t.textContent = bar >= 1000 ? bar / 1000 + " km" : bar + " m";
+  svg.appendChild(t);
+  return svg;
+}
+
+// For a profile with coordinates: the route sketch first among the charts, and the GeoJSON
+// download beside the JSON's.
+async function route(report, base) {
+  const cols = report.profile.columns;
+  if (!cols || !cols.lat) return;
+  const res = await post("/v1/analyses", { format: "geojson" }, "application/geo+json");
+  if (!res.ok) return;
+  const text = await res.text();
+  const fig = document.createElement("figure");
+  const cap = document.createElement("figcaption");
+  cap.textContent = "Route by condition (" + report.iri.conditions.scheme.source + ")";
+  fig.append(routeSketch(JSON.parse(text), report.iri.conditions.scheme), cap);
+  $("charts").prepend(fig);
+  const a = document.createElement("a");
+  const url = URL.createObjectURL(new Blob([text], { type: "application/geo+json" }));
+  urls.push(url);
+  a.href = url;
+  a.id = "geojson";
+  a.download = base.replace(/\.[^.]*$/, "") + ".geojson";
+  a.textContent = "Segments on the map (GeoJSON)";
+  $("downloads").insertBefore(a, $("downloads").children[1] || null);
 }
 
 async function charts(base) {
@@ -423,6 +520,7 @@ async function analyse(ev) {
     $("results").hidden = false;
     $("status").textContent = "Drawing the charts…";
     await charts(base);
+    await route(report, base);
     $("status").textContent = "Done.";
   } catch (e) {
     showProblem({ title: "Request failed", detail: String(e) });
