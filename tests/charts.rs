@@ -261,16 +261,29 @@ fn iri_chart_colours_each_condition_with_its_range_in_the_legend() {
     let doc = Document::parse(&out.svg).unwrap();
     assert_labels(
         &doc,
-        &["good (< 95 in/mi)", "fair (95–170 in/mi)", "poor (> 170 in/mi)"],
+        &[
+            "good (< 95 in/mi)",
+            "fair (95–170 in/mi)",
+            "poor (> 170 in/mi)",
+        ],
     );
     for (c, rgb) in [(0, "#009E73"), (1, "#E69F00"), (2, "#D55E00")] {
         assert_eq!(hex(charts::condition_colour(c, 3)).to_uppercase(), rgb);
         let n = doc
             .descendants()
-            .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some(&hex(charts::condition_colour(c, 3))) && n.attribute("opacity") == Some("0.85"))
+            .filter(|n| {
+                n.has_tag_name("rect")
+                    && n.attribute("fill") == Some(&hex(charts::condition_colour(c, 3)))
+                    && n.attribute("opacity") == Some("0.85")
+            })
             .count();
         let name = ["good", "fair", "poor"][c];
-        let want = report.iri.segments.iter().filter(|s| s.condition.as_deref() == Some(name)).count();
+        let want = report
+            .iri
+            .segments
+            .iter()
+            .filter(|s| s.condition.as_deref() == Some(name))
+            .count();
         assert!(want > 0, "{name}");
         assert_eq!(n, want, "{name}");
     }
