@@ -60,7 +60,8 @@ impl Route {
                 ));
             }
         }
-        if let Some(i) = stations_m.windows(2).position(|w| !(w[1] > w[0])) {
+        let increasing = |w: &[f64]| w[1].partial_cmp(&w[0]) == Some(std::cmp::Ordering::Greater);
+        if let Some(i) = stations_m.windows(2).position(|w| !increasing(w)) {
             return Err(InvalidInput::new(
                 format!("profile.stations_m[{}]", i + 1),
                 stations_m[i + 1],
@@ -102,13 +103,18 @@ impl Route {
     pub fn path(&self, start_m: f64, end_m: f64, step_m: f64) -> Vec<[f64; 2]> {
         let x = &self.stations_m;
         let first = x.partition_point(|s| *s <= start_m);
-        let last = x.partition_point(|s| *s < end_m);
+        // `first <= last` when `start_m < end_m`; held so for any pair (an empty stretch inside).
+        let last = x.partition_point(|s| *s < end_m).max(first);
         let mut out = vec![self.at(start_m)];
         let mut kept = start_m;
-        for j in first..last {
-            if x[j] - kept >= step_m {
-                out.push([self.lon[j], self.lat[j]]);
-                kept = x[j];
+        let inside = x[first..last]
+            .iter()
+            .zip(&self.lon[first..last])
+            .zip(&self.lat[first..last]);
+        for ((&s, &lon), &lat) in inside {
+            if s - kept >= step_m {
+                out.push([lon, lat]);
+                kept = s;
             }
         }
         out.push(self.at(end_m));
