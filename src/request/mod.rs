@@ -33,7 +33,7 @@ pub mod schema;
 pub mod sweep;
 pub mod vehicle;
 
-pub use iri::{ContinuousInput, IriInput, RoughnessInput};
+pub use iri::{ConditionInput, ContinuousInput, IriInput, RoughnessInput};
 pub use json::parse_json;
 pub use options::{AnalysisRequest, AnalysisSettings, FrequencyInput, SegmentInput, GIVEN_TWICE};
 pub use profile::ProfileInput;
@@ -45,6 +45,7 @@ pub use vehicle::{AxleParameters, VehicleParameters, VehicleSpec};
 use crate::formats::upload::{ReadError, UploadReader};
 use crate::formats::{table_to_upload, Table, UploadError};
 use crate::spectral::report::ProfileColumns;
+use crate::spectral::route::Route;
 use crate::spectral::{
     analyze, AnalysisOptions, InvalidInput, Model, Profile, ProfileError, Report, TooManySamples,
 };
@@ -105,6 +106,9 @@ pub struct AnalysisInputs {
     /// What reading the upload warns of (missing values filled), put first in the report's
     /// `warnings`.
     pub warnings: Vec<String>,
+    /// Where the profile lies, when a text upload has latitude and longitude columns (for the
+    /// GeoJSON answer).
+    pub route: Option<Route>,
 }
 
 impl AnalysisInputs {
@@ -155,7 +159,9 @@ impl AnalysisInputs {
     ) -> Result<Self, RequestError> {
         let upload = table_to_upload(table, &query.table, &query.read, max_samples)?;
         let (profile, columns) = (upload.profile, Some(upload.columns));
-        Self::read(profile, columns, upload.warnings, body, query, max_samples)
+        let mut inputs = Self::read(profile, columns, upload.warnings, body, query, max_samples)?;
+        inputs.route = upload.route;
+        Ok(inputs)
     }
 
     /// An upload (delimited text, ERD or OpenCRG, its format detected from the content) fed to
@@ -180,7 +186,9 @@ impl AnalysisInputs {
     ) -> Result<Self, RequestError> {
         let upload = reader.finish()?;
         let (profile, columns) = (upload.profile, upload.columns);
-        Self::read(profile, columns, upload.warnings, body, query, max_samples)
+        let mut inputs = Self::read(profile, columns, upload.warnings, body, query, max_samples)?;
+        inputs.route = upload.route;
+        Ok(inputs)
     }
 
     /// A profile read from an upload, with the columns and warnings of its reading, and the
@@ -218,6 +226,7 @@ impl AnalysisInputs {
             options,
             columns: None,
             warnings: Vec::new(),
+            route: None,
         })
     }
 

@@ -13,6 +13,7 @@ mod docs_examples;
 mod endpoints;
 mod errors;
 mod formats;
+mod geo;
 mod golden;
 mod gzip;
 mod known_answers;
