@@ -37,6 +37,7 @@ pub mod roadholding;
 pub mod speeds;
 pub mod sweep;
 pub mod synthetic;
+pub mod time;
 pub mod units;
 pub mod vehicle;
 

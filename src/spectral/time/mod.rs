@@ -1,0 +1,16 @@
+//! The time domain (SPEC §1.15): weighting filters of a sampled record, the ISO 2631-1 figures of
+//! a weighted record (running RMS, MTVV, VDV, crest factor, the basic-method test), and the exact
+//! discretisation of a linear vehicle driven along a profile.
+//!
+//! * [`weighting`] — ISO 8041-1 Table 3 weightings as digital filters (bilinear, corners prewarped).
+//! * [`metrics`] — a_w, running RMS, MTVV, VDV, crest factor, ratios and the flag.
+
+pub mod metrics;
+
+pub mod weighting;
+
+#[cfg(test)]
+mod tests;
+
+pub use metrics::{figures, Figures, Ratios, RUNNING_RMS_TAU_S};
+pub use weighting::{weight, Filter, TimeWeighting, WeightingName};
