@@ -4,11 +4,18 @@
 //!
 //! * [`weighting`] — ISO 8041-1 Table 3 weightings as digital filters (bilinear, corners prewarped).
 //! * [`metrics`] — a_w, running RMS, MTVV, VDV, crest factor, ratios and the flag.
+//! * [`simulate`] — the exact discretisation (matrix exponential, input linear between samples) of
+//!   a linear vehicle given as M, C, K and its wheels, and each wheel's delayed input.
+//! * [`vibration`] — a measured record (or several axes) through both: what `/v1/vibration` answers.
 
 pub mod metrics;
+pub mod simulate;
+pub mod vibration;
 
 pub mod weighting;
 
+#[cfg(test)]
+mod simulate_tests;
 #[cfg(test)]
 mod tests;
 
