@@ -325,7 +325,7 @@ impl Output {
             Output::Json(Include::Sections(s)) if s.contains(&"speed_sweep") => {
                 Some(Needs::SpeedSweep)
             }
-            Output::Json(_) => None,
+            Output::Json(_) | Output::GeoJson { .. } => None,
         }
     }
 

@@ -41,6 +41,7 @@ pub mod route;
 pub mod speeds;
 pub mod sweep;
 pub mod synthetic;
+pub mod time;
 pub mod tracks;
 pub mod units;
 pub mod vehicle;
