@@ -6,6 +6,11 @@ wrk.method = "POST"
 wrk.body = f:read("*a")
 f:close()
 wrk.headers["Content-Type"] = "text/csv"
+-- $ACCEPT_ENCODING, when set and not empty, as the request's Accept-Encoding (compressed.sh).
+local accept = os.getenv("ACCEPT_ENCODING")
+if accept and accept ~= "" then
+  wrk.headers["Accept-Encoding"] = accept
+end
 
 function done(summary, latency, requests)
   local e = summary.errors

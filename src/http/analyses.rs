@@ -4,6 +4,7 @@
 //! inputs, as it does for the CLI.
 
 use super::body::{media_type, parse_json, read_limited, stream_upload, MediaType};
+use super::compress::{negotiate, Coding, Encoded};
 use super::docs::UploadProblems;
 use super::error::AppError;
 use super::{json_bytes, AppState};
@@ -102,7 +103,9 @@ impl utoipa::ToSchema for AnalysisJson {
 ///
 /// The answer is the report as JSON; `include=summary` (under 4 KB) or `include=<sections>`
 /// shapes it, and `table=<name>` with `Accept: text/csv` answers one of its tables as CSV
-/// instead, for any body form (these two are query parameters only).
+/// instead, for any body form (these two are query parameters only). An answer of 1 KiB or more
+/// is compressed as `Accept-Encoding` asks (zstd, br or gzip, by its q-values; zstd first where
+/// they are equal).
 #[utoipa::path(
     post,
     path = "/v1/analyses",
@@ -141,12 +144,13 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
     let (output, query) = parse_query(req.uri().query(), req.headers())?;
+    let coding = negotiate(req.headers());
     let query = query.options()?;
     let upload = read_upload(&state, req, &query).await?;
     let answer = state
         .compute
         .run(&admission, move || {
-            analyse(upload, &query, &output, max_samples)
+            analyse(upload, &query, &output, max_samples, coding)
         })
         .await??;
     metrics::counter!("ridespec_samples_analysed_total").increment(answer.samples as u64);
@@ -209,7 +213,7 @@ impl Upload {
 
 /// The answer of an analysis: its body, as `output` asked, and the samples analysed (all tracks).
 struct Answer {
-    body: Vec<u8>,
+    body: Encoded,
     table: Option<tables::TableKind>,
     samples: usize,
 }
@@ -220,37 +224,35 @@ impl IntoResponse for Answer {
             None => json_bytes(self.body),
             Some(kind) => {
                 let file = format!("attachment; filename=\"{}.csv\"", kind.name());
-                (
-                    [
-                        (
-                            header::CONTENT_TYPE,
-                            HeaderValue::from_static("text/csv; charset=utf-8"),
-                        ),
-                        (
-                            header::CONTENT_DISPOSITION,
-                            HeaderValue::from_str(&file).expect("a table name is ASCII"),
-                        ),
-                    ],
-                    self.body,
-                )
-                    .into_response()
+                self.body.into_response([
+                    (
+                        header::CONTENT_TYPE,
+                        HeaderValue::from_static("text/csv; charset=utf-8"),
+                    ),
+                    (
+                        header::CONTENT_DISPOSITION,
+                        HeaderValue::from_str(&file).expect("a table name is ASCII"),
+                    ),
+                ])
             }
         };
-        // The same URL answers JSON or CSV by the Accept header: caches must know.
+        // The same URL answers JSON or CSV by the Accept header: caches must know (beside the
+        // `Vary: accept-encoding` of the coding).
         res.headers_mut()
-            .insert(header::VARY, HeaderValue::from_static("accept"));
+            .append(header::VARY, HeaderValue::from_static("accept"));
         res
     }
 }
 
 /// One report, answered as `output` asks: the JSON (whole, summary or sections) or one CSV
-/// table. A table or section of a field the request did not ask for is refused before the
-/// analysis.
+/// table, in `coding`. A table or section of a field the request did not ask for is refused
+/// before the analysis.
 fn analyse(
     upload: Upload,
     query: &QueryOptions,
     output: &Output,
     max_samples: usize,
+    coding: Coding,
 ) -> Result<Answer, AppError> {
     let inputs = upload.into_inputs(query, max_samples)?;
     output.check(&inputs.options)?;
@@ -261,7 +263,7 @@ fn analyse(
         Output::Table(kind) => (tables::table(*kind, &report)?.into_bytes(), Some(*kind)),
     };
     Ok(Answer {
-        body,
+        body: Encoded::new(coding, body)?,
         table,
         samples: inputs.samples(),
     })

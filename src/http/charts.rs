@@ -1,9 +1,11 @@
 //! `POST /v1/charts/{kind}`: a chart of the analysis of one profile, as SVG.
 //!
 //! The body is read as for `/v1/analyses` (JSON, or delimited text with the options in the
-//! query string); the chart is drawn from the same report, on the blocking pool with it.
+//! query string); the chart is drawn from the same report, on the blocking pool with it, and
+//! compressed there in the coding `Accept-Encoding` asks ([`super::compress`]).
 
 use super::analyses::{read_upload, MultipartUpload, Upload};
+use super::compress::{negotiate, Encoded};
 use super::docs::UploadProblems;
 use super::error::AppError;
 use super::AppState;
@@ -13,7 +15,7 @@ use crate::request::{split_query, AnalysisRequest, QueryOptions, UploadQuery};
 use crate::spectral::InvalidInput;
 use axum::extract::{Path, Request, State};
 use axum::http::{header, HeaderValue};
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 
 /// Longest input name a chart title carries (characters).
 pub const MAX_NAME_CHARS: usize = 80;
@@ -58,23 +60,23 @@ pub async fn chart(
     let kind = ChartKind::parse(&kind)?;
     let admission = state.compute.admit()?;
     let max_samples = state.settings.max_samples;
+    let coding = negotiate(req.headers());
     let (name, query) = split_name(req.uri().query())?;
     let query = query.options()?;
     let upload = read_upload(&state, req, &query).await?;
     let svg = state
         .compute
         .run(&admission, move || {
-            draw(kind, upload, &query, max_samples, &name)
+            Encoded::new(
+                coding,
+                draw(kind, upload, &query, max_samples, &name)?.into_bytes(),
+            )
         })
         .await??;
-    Ok((
-        [(
-            header::CONTENT_TYPE,
-            HeaderValue::from_static("image/svg+xml"),
-        )],
-        svg,
-    )
-        .into_response())
+    Ok(svg.into_response([(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("image/svg+xml"),
+    )]))
 }
 
 /// The report, through the one request path, and its chart.

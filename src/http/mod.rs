@@ -4,13 +4,15 @@
 //!   `/v1/vehicle/*`; [`iso8608`] — the classes; [`ops`] — health, readiness, metrics; [`page`] —
 //!   `GET /`, the page for a person, with its assets beside it.
 //! * [`body`] — media types, bounded and streamed bodies, the JSON extractor; [`encoding`] —
-//!   `Content-Encoding: gzip` bodies, inflated within the body limit.
+//!   `Content-Encoding: gzip` bodies, inflated within the body limit; [`compress`] — answers in
+//!   the coding `Accept-Encoding` asks, compressed in the bounded work.
 //! * [`error`] — every failure as a problem document; [`docs`] — the OpenAPI document.
 //! * [`settings`], [`state`], [`middleware`], [`compute`] (the workers), [`server`] (the socket).
 
 pub mod analyses;
 pub mod body;
 pub mod charts;
+pub mod compress;
 pub mod compute;
 pub mod docs;
 pub mod encoding;
@@ -37,24 +39,19 @@ use error::AppError;
 use axum::extract::{DefaultBodyLimit, Request};
 use axum::http::{header, HeaderValue, Method};
 use axum::middleware as mw;
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use axum::Router;
-use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
 use tower_http::trace::TraceLayer;
 use utoipa_swagger_ui::SwaggerUi;
 
-/// A JSON body already serialised (off the runtime, with the computation).
-pub(crate) fn json_bytes(body: Vec<u8>) -> Response {
-    (
-        [(
-            header::CONTENT_TYPE,
-            HeaderValue::from_static("application/json"),
-        )],
-        body,
-    )
-        .into_response()
+/// A JSON body already serialised and encoded (off the runtime, with the computation).
+pub(crate) fn json_bytes(body: compress::Encoded) -> Response {
+    body.into_response([(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    )])
 }
 
 /// The whole service: routes, docs and middleware.
@@ -98,10 +95,14 @@ async fn method_not_allowed() -> AppError {
 /// [`app`] for a given state (so a caller can keep a handle on readiness and the workers).
 pub fn app_with_state(settings: &Settings, state: AppState) -> Router {
     let (routes, api) = docs::api_router().split_for_parts();
-    let router = routes
+    // The answers that are the same bytes every time, compressed once per coding.
+    let statics = Router::new()
         .merge(SwaggerUi::new("/docs").url("/openapi.json", api))
         .route("/", axum::routing::get(page::index))
         .route("/page/{name}", axum::routing::get(page::asset))
+        .route_layer(mw::from_fn_with_state(state.clone(), compress::statics));
+    let router = routes
+        .merge(statics)
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         // Inside the routes (an unknown path stays a 404) and behind the bearer tokens.
@@ -117,7 +118,6 @@ pub fn app_with_state(settings: &Settings, state: AppState) -> Router {
     router
         .layer(mw::from_fn(middleware::log_errors))
         .layer(mw::from_fn(middleware::track))
-        .layer(CompressionLayer::new())
         .layer(PropagateRequestIdLayer::x_request_id())
         .layer(TraceLayer::new_for_http().make_span_with(|req: &Request| {
             let id = req.headers().get("x-request-id").and_then(|v| v.to_str().ok()).unwrap_or("");

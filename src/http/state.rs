@@ -1,5 +1,6 @@
 //! The state every handler shares: the settings, the workers, readiness and the metrics.
 
+use super::compress::StaticCache;
 use super::compute::Compute;
 use super::settings::Settings;
 use metrics_exporter_prometheus::{Matcher, PrometheusBuilder, PrometheusHandle};
@@ -14,6 +15,8 @@ pub struct AppState {
     pub compute: Compute,
     pub draining: Arc<AtomicBool>,
     pub metrics: PrometheusHandle,
+    /// The static answers compressed once ([`compress::statics`](super::compress::statics)).
+    pub statics: StaticCache,
 }
 
 impl AppState {
@@ -23,6 +26,7 @@ impl AppState {
             compute: Compute::new(s.workers, s.queue),
             draining: Arc::new(AtomicBool::new(false)),
             metrics: metrics_handle(),
+            statics: StaticCache::default(),
         }
     }
 }

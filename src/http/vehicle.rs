@@ -1,6 +1,7 @@
 //! `/v1/vehicle/*`: the half-car alone — presets, modal table, inertance and ride response.
 
 use super::body::JsonBody;
+use super::compress::{AcceptEncoding, Encoded};
 use super::docs::{GetProblems, JsonProblems};
 use super::error::AppError;
 use super::{json_bytes, AppState};
@@ -53,6 +54,7 @@ pub async fn presets() -> Json<Vec<Preset>> {
     ))]
 pub async fn modes(
     State(state): State<AppState>,
+    AcceptEncoding(coding): AcceptEncoding,
     JsonBody(req): JsonBody<Option<ModesRequest>>,
 ) -> Result<Response, AppError> {
     // No body, `{}` and `null` are all the default vehicle.
@@ -61,11 +63,12 @@ pub async fn modes(
     let vehicle = VehicleSpec::resolve(req.vehicle.as_ref())?;
     let body = state
         .compute
-        .run(&admission, move || -> Result<Vec<u8>, AppError> {
+        .run(&admission, move || -> Result<Encoded, AppError> {
             let modes = halfcar::modes(&vehicle)?;
             let vehicle = *vehicle.parameters();
-            serde_json::to_vec(&ModesResponse { vehicle, modes })
-                .map_err(|e| AppError::Internal(e.to_string()))
+            let body = serde_json::to_vec(&ModesResponse { vehicle, modes })
+                .map_err(|e| AppError::Internal(e.to_string()))?;
+            Encoded::new(coding, body)
         })
         .await??;
     Ok(json_bytes(body))
@@ -85,6 +88,7 @@ pub async fn modes(
     ))]
 pub async fn response(
     State(state): State<AppState>,
+    AcceptEncoding(coding): AcceptEncoding,
     JsonBody(req): JsonBody<ResponseRequest>,
 ) -> Result<Response, AppError> {
     let admission = state.compute.admit()?;
@@ -98,7 +102,7 @@ pub async fn response(
     } = req.resolve()?;
     let body = state
         .compute
-        .run(&admission, move || -> Result<Vec<u8>, AppError> {
+        .run(&admission, move || -> Result<Encoded, AppError> {
             // One solve per frequency for the listed speeds and the sweep alike.
             let model = FrequencyModel::new(&vehicle, &grid.frequencies());
             let listed = speeds.as_ref().map_or(&[][..], Speeds::kmh);
@@ -107,12 +111,13 @@ pub async fn response(
                 .as_ref()
                 .map(|r| sweep::rows(&model, &road, r.speeds(), &comfort));
             let vehicle = *vehicle.parameters();
-            serde_json::to_vec(&VehicleResponse {
+            let body = serde_json::to_vec(&VehicleResponse {
                 vehicle,
                 responses,
                 speed_sweep,
             })
-            .map_err(|e| AppError::Internal(e.to_string()))
+            .map_err(|e| AppError::Internal(e.to_string()))?;
+            Encoded::new(coding, body)
         })
         .await??;
     Ok(json_bytes(body))

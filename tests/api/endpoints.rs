@@ -142,15 +142,18 @@ async fn every_response_has_a_request_id_and_gzip_on_request() {
     let app = spawn_app();
     let r = app.get("/v1/vehicle/presets").await;
     assert!(r.headers.get("x-request-id").is_some());
-    let r = app
-        .send(
-            Request::get("/v1/iso8608/classes")
-                .header(header::ACCEPT_ENCODING, "gzip")
-                .body(Body::empty())
-                .unwrap(),
-        )
-        .await;
+    let gzip = |path| {
+        Request::get(path)
+            .header(header::ACCEPT_ENCODING, "gzip")
+            .body(Body::empty())
+            .unwrap()
+    };
+    let r = app.send(gzip("/openapi.json")).await;
     assert_eq!(r.headers.get(header::CONTENT_ENCODING).unwrap(), "gzip");
+    // Under 1 KiB (compress::MIN_COMPRESS_BYTES): as it is.
+    let r = app.send(gzip("/v1/iso8608/classes")).await;
+    assert!(r.body.len() < ridespec::http::compress::MIN_COMPRESS_BYTES);
+    assert_eq!(r.headers.get(header::CONTENT_ENCODING), None);
     // A caller's own id is echoed.
     let r = app
         .send(

@@ -68,6 +68,11 @@ pub fn spawn_app_with(settings: Settings) -> TestApp {
 }
 
 impl TestApp {
+    /// A router made otherwise (with a state the test keeps a handle on).
+    pub fn from_router(router: Router) -> Self {
+        Self { router }
+    }
+
     pub async fn send(&self, req: Request<Body>) -> Reply {
         let res = self.router.clone().oneshot(req).await.unwrap();
         let (parts, body) = res.into_parts();

@@ -7,6 +7,7 @@ mod helpers;
 mod batch;
 mod charts;
 mod comfort;
+mod compression;
 mod deploy;
 mod endpoints;
 mod errors;

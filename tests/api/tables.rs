@@ -241,7 +241,8 @@ async fn every_table_equals_the_json_report_of_the_same_request_to_the_last_bit(
                 r.headers[header::CONTENT_DISPOSITION],
                 format!("attachment; filename=\"{name}.csv\"")
             );
-            assert_eq!(r.headers[header::VARY], "accept");
+            let vary: Vec<_> = r.headers.get_all(header::VARY).iter().collect();
+            assert_eq!(vary, ["accept-encoding", "accept"]);
             let text = std::str::from_utf8(&r.body).unwrap();
             let rows = assert_table_equals_json(name, text, &report);
             assert!(rows > 0, "{name} is empty");

@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# Compressed answers at full speed (issue 22): the 20 k-sample CSV (2 km at 0.1 m, 300 KB; its
+# answer is 185 KB of JSON) POSTed to /v1/analyses by wrk, $CONNECTIONS connections for
+# $DURATION s after a 3 s warm-up, with three Accept-Encoding headers, one after the other on the
+# same server:
+#   none                     -- wrk, curl;
+#   gzip, deflate            -- Python requests;
+#   gzip, deflate, br, zstd  -- a browser.
+# For each: requests/s (200s), server CPU per 200 (utime + stime of /proc/<pid>/stat over the
+# run), the answer's bytes; during the two compressed runs, /healthz probed by curl every 50 ms
+# (its max and p99). Then, unless FASTAPI=0, the FastAPI + numpy/scipy peer (bench/fastapi/) on
+# the same CSV without compression, and the ratio.
+# Targets: compressed >= 0.8 x uncompressed requests/s for both headers; CPU per uncompressed
+# request <= 1.2 ms; /healthz max <= 20 ms during the compressed load; >= 20 x the FastAPI peer.
+#
+# The server: the release build, default settings but RIDESPEC_QUEUE so that every connection is
+# admitted (as throughput.sh's admit16). Everything on loopback; every loop bounded.
+#
+# Usage: bench/load/compressed.sh   # PORT=18080 FASTAPI_PORT=18090 DURATION=10 CONNECTIONS=16 FASTAPI=1
+# Exit status 1 when a target is missed. Results in $OUT/compressed.jsonl.
+source "$(dirname "$0")/common.sh"
+
+DURATION=${DURATION:-10}
+CONNECTIONS=${CONNECTIONS:-16}
+THREADS=${THREADS:-2}
+FASTAPI=${FASTAPI:-1}
+FASTAPI_PORT=${FASTAPI_PORT:-18090}
+VENV=$ROOT/bench/fastapi/.venv
+if ! command -v wrk >/dev/null; then
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk >/dev/null
+fi
+command -v wrk >/dev/null || { echo "wrk not found (apt-get install wrk)" >&2; exit 1; }
+
+build
+profile_csv
+machine
+RESULTS=$OUT/compressed.jsonl
+: >"$RESULTS"
+
+# probe_healthz SECONDS FILE: the time of one GET /healthz (s), every 50 ms for SECONDS.
+probe_healthz() {
+    local n
+    n=$(python3 -c "print(int($1 * 20))")
+    : >"$2"
+    for _ in $(seq 1 "$n"); do
+        curl -s -o /dev/null --max-time 5 -w '%{http_code} %{time_total}\n' "$URL/healthz" >>"$2" || true
+        sleep 0.05
+    done
+}
+
+# run LABEL ACCEPT_ENCODING URL: warm-up, then the measured run with the server's CPU and the
+# health probes; its JSON summary appended to the results.
+run() {
+    local label=$1 accept=$2 url=$3 cpu0 cpu1 probe_pid bytes
+    BODY=$PROFILE ACCEPT_ENCODING=$accept wrk -t"$THREADS" -c"$CONNECTIONS" -d3s \
+        -s "$ROOT/bench/load/post.lua" "$url" >/dev/null
+    bytes=$(curl -s -o /dev/null -w '%{size_download}' -H 'content-type: text/csv' \
+        ${accept:+-H "accept-encoding: $accept"} --data-binary "@$PROFILE" "$url")
+    log "$label: $CONNECTIONS connections, $DURATION s; load average $(cut -d' ' -f1-3 /proc/loadavg)"
+    probe_healthz "$((DURATION - 1))" "$OUT/healthz-$label.txt" &
+    probe_pid=$!
+    cpu0=$(cpu_s)
+    BODY=$PROFILE ACCEPT_ENCODING=$accept wrk -t"$THREADS" -c"$CONNECTIONS" -d"${DURATION}s" \
+        --timeout 10s --latency -s "$ROOT/bench/load/post.lua" "$url" | tee "$OUT/wrk-compressed-$label.txt" >&2
+    cpu1=$(cpu_s)
+    wait "$probe_pid"
+    tail -1 "$OUT/wrk-compressed-$label.txt" | python3 -c "
+import json, sys
+d = json.load(sys.stdin)
+d.update(side='$label', accept='$accept', server_cpu_s=$cpu1 - $cpu0, answer_bytes=$bytes,
+         loadavg='$(cut -d' ' -f1-3 /proc/loadavg)')
+probes = [l.split() for l in open('$OUT/healthz-$label.txt') if l.strip()]
+times = sorted(1e3 * float(t) for _, t in probes)
+d['healthz'] = dict(n=len(times), ok=sum(c == '200' for c, _ in probes),
+                    max_ms=times[-1] if times else None,
+                    p99_ms=times[min(len(times) - 1, int(0.99 * len(times)))] if times else None)
+print(json.dumps(d))" >>"$RESULTS"
+}
+
+start_server RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
+run none "" "$URL/v1/analyses"
+run requests "gzip, deflate" "$URL/v1/analyses"
+run browser "gzip, deflate, br, zstd" "$URL/v1/analyses"
+stop_server
+
+if [ "$FASTAPI" = 1 ]; then
+    [ -x "$VENV/bin/uvicorn" ] || { python3 -m venv "$VENV" && "$VENV/bin/pip" install --quiet \
+        --disable-pip-version-check -r "$ROOT/bench/fastapi/requirements.txt"; }
+    env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 \
+        "$VENV/bin/uvicorn" --app-dir "$ROOT/bench/fastapi" app:app --host 127.0.0.1 \
+        --port "$FASTAPI_PORT" --workers "$(nproc)" --no-access-log --log-level warning \
+        >"$OUT/fastapi.log" 2>&1 &
+    FASTAPI_PID=$!
+    trap 'kill "$FASTAPI_PID" 2>/dev/null; wait "$FASTAPI_PID" 2>/dev/null' EXIT
+    for _ in $(seq 1 200); do
+        curl -sf -o /dev/null --max-time 1 "http://127.0.0.1:$FASTAPI_PORT/healthz" && break
+        kill -0 "$FASTAPI_PID" 2>/dev/null || { cat "$OUT/fastapi.log" >&2; exit 1; }
+        sleep 0.1
+    done
+    # CPU of the uvicorn workers: the children of the master.
+    SERVER_PID=$FASTAPI_PID
+    cpu_s() {
+        local hz total=0 p
+        hz=$(getconf CLK_TCK)
+        for p in $FASTAPI_PID $(pgrep -P "$FASTAPI_PID"); do
+            total=$((total + $(awk '{ print $14 + $15 }' "/proc/$p/stat")))
+        done
+        python3 -c "print($total / $hz)"
+    }
+    URL_FA=http://127.0.0.1:$FASTAPI_PORT
+    ( URL=$URL_FA; run fastapi "" "$URL_FA/v1/analyses" )
+    SERVER_PID=
+    kill "$FASTAPI_PID"; wait "$FASTAPI_PID" 2>/dev/null || true
+    trap - EXIT
+fi
+
+python3 - "$RESULTS" <<'PY'
+import json, sys
+runs = {r["side"]: r for r in map(json.loads, open(sys.argv[1]))}
+def ok_s(r): return (r["requests"] - r["errors"]["non_2xx_3xx"]) / r["duration_s"]
+def cpu_ms(r): return 1e3 * r["server_cpu_s"] / max(r["requests"] - r["errors"]["non_2xx_3xx"], 1)
+print("| Accept-Encoding | 200s/s | server CPU per 200 | answer bytes | p99 | /healthz max, p99 (n) | errors | load average after |")
+print("| --- | ---: | ---: | ---: | ---: | ---: | --- | --- |")
+for side, r in runs.items():
+    h = r["healthz"]
+    hz = f"{h['max_ms']:.1f}, {h['p99_ms']:.1f} ms ({h['ok']}/{h['n']})" if h["n"] else "-"
+    print(f"| {side}: `{r['accept'] or '(none)'}` | {ok_s(r):.1f} | {cpu_ms(r):.2f} ms | {r['answer_bytes']} | "
+          f"{r['p99_ms']:.1f} ms | {hz} | {r['errors']} | {r['loadavg']} |")
+base = runs["none"]
+hits = []
+for side in ("requests", "browser"):
+    ratio = ok_s(runs[side]) / ok_s(base)
+    hits.append(ratio >= 0.8)
+    print(f"{side} / none: {ratio:.2f} x (target >= 0.8)")
+    h = runs[side]["healthz"]
+    hits.append(h["n"] > 0 and h["ok"] == h["n"] and h["max_ms"] <= 20)
+    print(f"/healthz during {side}: max {h['max_ms']:.1f} ms, {h['ok']}/{h['n']} answered 200 (target <= 20 ms)")
+print(f"CPU per uncompressed 200: {cpu_ms(base):.2f} ms (target <= 1.2 ms)")
+hits.append(cpu_ms(base) <= 1.2)
+if "fastapi" in runs:
+    ratio = ok_s(base) / ok_s(runs["fastapi"])
+    print(f"ridespec / fastapi (no compression): {ratio:.1f} x (target >= 20 x); "
+          f"CPU per request {cpu_ms(runs['fastapi']):.1f} ms vs {cpu_ms(base):.2f} ms")
+    hits.append(ratio >= 20)
+print("targets:", "met" if all(hits) else "MISSED (some)")
+sys.exit(0 if all(hits) else 1)
+PY

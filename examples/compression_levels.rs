@@ -1,0 +1,84 @@
+//! Ratio against CPU of each coding's levels on the answers given as files (the service's
+//! answers saved by bench/compression_levels.sh): for each file, coding and level, the compressed
+//! size, the ratio to the plain bytes and the median time of one compression (of `REPEATS`, on
+//! one core). The table of docs/compression.md is this program's output.
+//!
+//! `cargo run --release --example compression_levels -- FILE...`
+
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+const REPEATS: usize = 15;
+
+fn gzip(body: &[u8], level: u32) -> Vec<u8> {
+    let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::new(level));
+    e.write_all(body).unwrap();
+    e.finish().unwrap()
+}
+
+fn brotli(body: &[u8], quality: u32) -> Vec<u8> {
+    let mut out = Vec::new();
+    {
+        let mut w = brotli::CompressorWriter::new(&mut out, 64 * 1024, quality, 22);
+        w.write_all(body).unwrap();
+        w.flush().unwrap();
+    }
+    out
+}
+
+fn zstd(body: &[u8], level: i32) -> Vec<u8> {
+    zstd::bulk::compress(body, level).unwrap()
+}
+
+/// The compressed bytes and the median time of `REPEATS` compressions.
+fn measure(f: &dyn Fn() -> Vec<u8>) -> (Vec<u8>, Duration) {
+    let out = f();
+    let mut times: Vec<Duration> = (0..REPEATS)
+        .map(|_| {
+            let t = Instant::now();
+            std::hint::black_box(f());
+            t.elapsed()
+        })
+        .collect();
+    times.sort_unstable();
+    (out, times[REPEATS / 2])
+}
+
+fn main() {
+    let files: Vec<String> = std::env::args().skip(1).collect();
+    if files.is_empty() {
+        eprintln!("usage: compression_levels FILE...");
+        std::process::exit(2);
+    }
+    println!("| answer | coding | level | bytes | ratio | ms per answer | MB/s |");
+    println!("| --- | --- | ---: | ---: | ---: | ---: | ---: |");
+    for file in &files {
+        let body = std::fs::read(file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let name = std::path::Path::new(file)
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        println!("| {name} | identity | - | {} | 1.00 | 0 | - |", body.len());
+        type Codec<'a> = (&'a str, Vec<u32>, &'a dyn Fn(&[u8], u32) -> Vec<u8>);
+        let codecs: [Codec; 3] = [
+            ("zstd", vec![1, 2, 3, 4, 6, 9, 12, 19], &|b, l| {
+                zstd(b, l as i32)
+            }),
+            ("br", vec![0, 1, 2, 3, 4, 5, 6, 9, 11], &brotli),
+            ("gzip", vec![1, 2, 3, 4, 6, 9], &gzip),
+        ];
+        for (coding, levels, f) in codecs {
+            for level in levels {
+                let (out, t) = measure(&|| f(&body, level));
+                let ms = t.as_secs_f64() * 1e3;
+                println!(
+                    "| {name} | {coding} | {level} | {} | {:.2} | {ms:.2} | {:.0} |",
+                    out.len(),
+                    body.len() as f64 / out.len() as f64,
+                    body.len() as f64 / 1e6 / t.as_secs_f64()
+                );
+            }
+        }
+    }
+}

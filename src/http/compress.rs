@@ -1,0 +1,409 @@
+//! Compressed answers: the coding negotiated from `Accept-Encoding`, the bytes compressed on the
+//! blocking pool inside the same bounded work as the analysis.
+//!
+//! * [`negotiate`] reads the client's `Accept-Encoding` (RFC 9110 §12.5.3, q-values §12.4.2) and
+//!   picks zstd, br or gzip by its q-values, zstd before br before gzip where they are equal
+//!   (smaller and cheaper to make at the levels below, see docs/compression.md); `identity` when
+//!   the header is absent or empty, when the client prefers `identity` by its q-value, or when no
+//!   coding it accepts is one of these three. RFC 9110 lets a server answer without coding even
+//!   when `identity;q=0` (or `*;q=0`) refuses it and nothing else is acceptable, and that is what
+//!   this service does: an answer the client may decline beats a 406 it cannot.
+//! * [`Encoded::new`] compresses a body at the levels [`ZSTD_LEVEL`], [`BROTLI_QUALITY`] and
+//!   [`GZIP_LEVEL`] (chosen by measuring ratio against CPU on the 185 KB answer of a 20 k-sample
+//!   profile: docs/compression.md), or leaves it as it is under [`MIN_COMPRESS_BYTES`]. Handlers
+//!   call it inside [`Compute::run`](super::compute::Compute::run), with the analysis: the
+//!   compression is CPU work behind the same semaphore and admission queue, so the async workers
+//!   (and with them `/healthz`, `/readyz`, `/metrics`) never wait on it, and a saturated server
+//!   sheds compressed work with 503 + Retry-After like any other.
+//! * [`statics`] is the route layer for answers that are the same bytes every time (the page,
+//!   its assets, the OpenAPI document and its viewer): each is compressed once per coding, in the
+//!   same bounded work, and kept ([`STATIC_ENTRIES`] at most).
+//!
+//! Every answer of a resource that negotiates carries `Vary: Accept-Encoding`, whatever coding
+//! it got; problem documents and the health, readiness and metrics answers are small, never
+//! compressed and carry no such `Vary`.
+
+use super::error::AppError;
+use super::AppState;
+use axum::body::{Body, Bytes};
+use axum::extract::{FromRequestParts, Request, State};
+use axum::http::request::Parts;
+use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use http_body_util::BodyExt;
+use std::collections::HashMap;
+use std::convert::Infallible;
+use std::io::Write;
+use std::sync::{Arc, Mutex};
+
+/// Answers shorter than this are sent as they are: the coding's frame and the client's work
+/// would cost more than the bytes saved (problem documents, summaries, health).
+pub const MIN_COMPRESS_BYTES: usize = 1024;
+
+/// zstd's level (1..=22). See docs/compression.md for the measurement behind each level.
+pub const ZSTD_LEVEL: i32 = 3;
+
+/// Brotli's quality (0..=11).
+pub const BROTLI_QUALITY: u32 = 4;
+
+/// Brotli's window, as log2 of its bytes (10..=24): 4 MiB, past the largest answer.
+pub const BROTLI_WINDOW_LOG2: u32 = 22;
+
+/// gzip's (deflate's) level (0..=9).
+pub const GZIP_LEVEL: u32 = 4;
+
+/// How many compressed static answers (path and coding) are kept at most; past it, one is
+/// compressed for each request (still in the bounded work) and not kept.
+pub const STATIC_ENTRIES: usize = 64;
+
+/// A content coding of an answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Coding {
+    Identity,
+    Gzip,
+    Br,
+    Zstd,
+}
+
+impl Coding {
+    /// The coding's name, as in `Content-Encoding`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coding::Identity => "identity",
+            Coding::Gzip => "gzip",
+            Coding::Br => "br",
+            Coding::Zstd => "zstd",
+        }
+    }
+}
+
+/// A q-value in thousandths (0..=1000), RFC 9110 §12.4.2: `0`, `0.` and up to three digits, or
+/// `1`, `1.` and up to three zeros. `None` when `s` is not one.
+fn qvalue(s: &str) -> Option<u16> {
+    let (int, frac) = match s.split_once('.') {
+        Some((i, f)) => (i, f),
+        None => (s, ""),
+    };
+    if frac.len() > 3 || !frac.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let thousandths = frac
+        .bytes()
+        .chain(std::iter::repeat(b'0'))
+        .take(3)
+        .fold(0u16, |acc, b| acc * 10 + u16::from(b - b'0'));
+    match int {
+        "0" => Some(thousandths),
+        "1" if thousandths == 0 => Some(1000),
+        _ => None,
+    }
+}
+
+/// The coding for an answer to a request with these headers: see the module's documentation.
+/// An element of the header that is not `coding[;q=qvalue]` is passed over.
+pub fn negotiate(headers: &HeaderMap) -> Coding {
+    // q-values of zstd, br, gzip, identity and `*`, as given (None: not named).
+    let mut q: [Option<u16>; 5] = [None; 5];
+    let mut any = false;
+    for value in headers.get_all(header::ACCEPT_ENCODING) {
+        let Ok(value) = value.to_str() else { continue };
+        for element in value.split(',') {
+            let mut params = element.split(';');
+            let name = params.next().unwrap_or("").trim();
+            if name.is_empty() {
+                continue;
+            }
+            let mut weight = Some(1000);
+            for p in params {
+                weight = match p.trim().split_once('=') {
+                    Some((k, v)) if k.trim().eq_ignore_ascii_case("q") => qvalue(v.trim()),
+                    _ => None,
+                };
+            }
+            let Some(weight) = weight else { continue };
+            let slot = match name.to_ascii_lowercase().as_str() {
+                "zstd" => 0,
+                "br" => 1,
+                "gzip" | "x-gzip" => 2,
+                "identity" => 3,
+                "*" => 4,
+                _ => {
+                    any = true;
+                    continue;
+                }
+            };
+            any = true;
+            // Named twice: the higher weight stands.
+            q[slot] = Some(q[slot].map_or(weight, |w| w.max(weight)));
+        }
+    }
+    if !any {
+        return Coding::Identity;
+    }
+    let star = q[4];
+    let weight = |i: usize| q[i].or(star).unwrap_or(0);
+    let mut best = (Coding::Identity, 0);
+    for (i, coding) in [Coding::Zstd, Coding::Br, Coding::Gzip]
+        .into_iter()
+        .enumerate()
+    {
+        if weight(i) > best.1 {
+            best = (coding, weight(i));
+        }
+    }
+    // identity named (or through `*`) with a higher weight than every coding: the client
+    // prefers it. Not named, it is acceptable but the last choice (§12.5.3).
+    match q[3].or(star) {
+        Some(w) if w > best.1 => Coding::Identity,
+        _ => best.0,
+    }
+}
+
+/// The coding negotiated for this request, as an extractor.
+#[derive(Debug, Clone, Copy)]
+pub struct AcceptEncoding(pub Coding);
+
+impl<S: Send + Sync> FromRequestParts<S> for AcceptEncoding {
+    type Rejection = Infallible;
+
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, Infallible> {
+        Ok(AcceptEncoding(negotiate(&parts.headers)))
+    }
+}
+
+/// `body` in `coding` at this service's level for it.
+///
+/// # Errors
+/// The codec's error, which for a body in memory is a bug of the codec (an `io::Error`).
+pub fn compress(coding: Coding, body: &[u8]) -> std::io::Result<Vec<u8>> {
+    match coding {
+        Coding::Identity => Ok(body.to_vec()),
+        Coding::Zstd => zstd::bulk::compress(body, ZSTD_LEVEL),
+        Coding::Br => {
+            let mut out = Vec::with_capacity(body.len() / 4);
+            {
+                let mut w = brotli::CompressorWriter::new(
+                    &mut out,
+                    64 * 1024,
+                    BROTLI_QUALITY,
+                    BROTLI_WINDOW_LOG2,
+                );
+                w.write_all(body)?;
+                w.flush()?;
+            }
+            Ok(out)
+        }
+        Coding::Gzip => {
+            let mut e = flate2::write::GzEncoder::new(
+                Vec::with_capacity(body.len() / 4),
+                flate2::Compression::new(GZIP_LEVEL),
+            );
+            e.write_all(body)?;
+            e.finish()
+        }
+    }
+}
+
+/// An answer's body in the coding it goes out in.
+#[derive(Debug)]
+pub struct Encoded {
+    pub body: Vec<u8>,
+    pub coding: Coding,
+}
+
+impl Encoded {
+    /// `body` compressed in `coding`, or as it is when shorter than [`MIN_COMPRESS_BYTES`] (or
+    /// `coding` is identity). CPU work: call it on the blocking pool.
+    ///
+    /// # Errors
+    /// [`AppError::Internal`] if the codec fails (see [`compress`]).
+    pub fn new(coding: Coding, body: Vec<u8>) -> Result<Self, AppError> {
+        if coding == Coding::Identity || body.len() < MIN_COMPRESS_BYTES {
+            return Ok(Self {
+                body,
+                coding: Coding::Identity,
+            });
+        }
+        let body = compress(coding, &body)
+            .map_err(|e| AppError::Internal(format!("{} compression: {e}", coding.name())))?;
+        Ok(Self { body, coding })
+    }
+
+    /// The answer with this body and these headers, marked with its coding.
+    pub fn into_response(self, headers: impl axum::response::IntoResponseParts) -> Response {
+        let coding = self.coding;
+        let mut res = (headers, self.body).into_response();
+        mark(res.headers_mut(), coding);
+        res
+    }
+}
+
+/// `Content-Encoding` for a coded answer, and `Vary: Accept-Encoding` for every answer of a
+/// resource that negotiates.
+pub fn mark(headers: &mut HeaderMap, coding: Coding) {
+    if coding != Coding::Identity {
+        headers.insert(
+            header::CONTENT_ENCODING,
+            HeaderValue::from_static(coding.name()),
+        );
+    }
+    headers.append(header::VARY, HeaderValue::from_static("accept-encoding"));
+}
+
+/// The compressed static answers kept, by path and coding.
+#[derive(Debug, Clone, Default)]
+pub struct StaticCache(Arc<Mutex<HashMap<(String, Coding), Bytes>>>);
+
+impl StaticCache {
+    fn get(&self, key: &(String, Coding)) -> Option<Bytes> {
+        self.0.lock().ok()?.get(key).cloned()
+    }
+
+    fn put(&self, key: (String, Coding), body: Bytes) {
+        if let Ok(mut map) = self.0.lock() {
+            if map.len() < STATIC_ENTRIES {
+                map.insert(key, body);
+            }
+        }
+    }
+}
+
+/// The route layer of the answers that are the same bytes each time (the page and its assets,
+/// `/openapi.json`, `/docs`): a 200 of at least [`MIN_COMPRESS_BYTES`] not already coded is
+/// compressed in the negotiated coding, once per path and coding, in the bounded work (so the
+/// first request for it may be refused 503 when the server is saturated, as any other).
+pub(crate) async fn statics(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    let coding = negotiate(req.headers());
+    let path = req.uri().path().to_string();
+    let res = next.run(req).await;
+    if res.status() != StatusCode::OK || res.headers().contains_key(header::CONTENT_ENCODING) {
+        return res;
+    }
+    let (mut parts, body) = res.into_parts();
+    // These bodies are in memory already (embedded files, the document serialised once).
+    let bytes = match body.collect().await {
+        Ok(b) => b.to_bytes(),
+        Err(e) => return AppError::Internal(format!("static answer: {e}")).into_response(),
+    };
+    parts.headers.remove(header::CONTENT_LENGTH);
+    if coding == Coding::Identity || bytes.len() < MIN_COMPRESS_BYTES {
+        if bytes.len() >= MIN_COMPRESS_BYTES {
+            mark(&mut parts.headers, Coding::Identity);
+        }
+        return Response::from_parts(parts, Body::from(bytes));
+    }
+    let key = (path, coding);
+    let coded = match state.statics.get(&key) {
+        Some(c) => c,
+        None => {
+            let admission = match state.compute.admit() {
+                Ok(a) => a,
+                Err(e) => return e.into_response(),
+            };
+            let ran = state
+                .compute
+                .run(&admission, move || compress(coding, &bytes))
+                .await;
+            let coded = match ran {
+                Ok(Ok(c)) => Bytes::from(c),
+                Ok(Err(e)) => {
+                    return AppError::Internal(format!("{} compression: {e}", coding.name()))
+                        .into_response()
+                }
+                Err(e) => return e.into_response(),
+            };
+            state.statics.put(key, coded.clone());
+            coded
+        }
+    };
+    mark(&mut parts.headers, coding);
+    Response::from_parts(parts, Body::from(coded))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pick(values: &[&str]) -> Coding {
+        let mut h = HeaderMap::new();
+        for v in values {
+            h.append(header::ACCEPT_ENCODING, HeaderValue::from_str(v).unwrap());
+        }
+        negotiate(&h)
+    }
+
+    #[test]
+    fn qvalues_are_read_as_rfc_9110_writes_them() {
+        for (s, want) in [
+            ("0", Some(0)),
+            ("0.", Some(0)),
+            ("0.5", Some(500)),
+            ("0.05", Some(50)),
+            ("0.001", Some(1)),
+            ("1", Some(1000)),
+            ("1.", Some(1000)),
+            ("1.000", Some(1000)),
+            ("1.001", None),
+            ("0.0001", None),
+            ("2", None),
+            (".5", None),
+            ("-1", None),
+            ("0.5x", None),
+            ("", None),
+        ] {
+            assert_eq!(qvalue(s), want, "{s:?}");
+        }
+    }
+
+    #[test]
+    fn codings_are_chosen_by_q_values_then_zstd_br_gzip() {
+        use Coding::*;
+        for (values, want) in [
+            (&[][..], Identity),
+            (&[""][..], Identity),
+            (&["gzip"][..], Gzip),
+            (&["GZIP"][..], Gzip),
+            (&["x-gzip"][..], Gzip),
+            (&["gzip, deflate"][..], Gzip),
+            (&["gzip, deflate, br"][..], Br),
+            (&["gzip, deflate, br, zstd"][..], Zstd),
+            (&["gzip", "br"][..], Br),
+            (&["deflate"][..], Identity),
+            (&["compress, deflate"][..], Identity),
+            (&["br;q=0.9, gzip"][..], Gzip),
+            (&["zstd;q=0.1, br;q=0.2, gzip;q=0.3"][..], Gzip),
+            (&["zstd;q=0.5, br;q=0.5"][..], Zstd),
+            (&["gzip ; q=0.5"][..], Gzip),
+            (&["gzip;Q=0.5"][..], Gzip),
+            (&["*"][..], Zstd),
+            (&["*;q=0.5, zstd;q=0"][..], Br),
+            (&["*;q=0, gzip"][..], Gzip),
+            (&["gzip;q=0"][..], Identity),
+            (&["gzip;q=0.5, identity"][..], Identity),
+            (&["gzip;q=0.5, identity;q=0.5"][..], Gzip),
+            (&["gzip, identity;q=0"][..], Gzip),
+            // Nothing acceptable, identity refused: answered without coding all the same.
+            (&["identity;q=0"][..], Identity),
+            (&["*;q=0"][..], Identity),
+            (&["deflate, identity;q=0"][..], Identity),
+            // An element that is not coding[;q=qvalue] is passed over, not the header.
+            (&["gzip;q=2, br"][..], Br),
+            (&["gzip;level=9"][..], Identity),
+            (&["gzip;q=0.5;q=x"][..], Identity),
+            (&[",, gzip ,"][..], Gzip),
+            (&["gzip, gzip;q=0"][..], Gzip),
+        ] {
+            assert_eq!(pick(values), want, "{values:?}");
+        }
+    }
+
+    #[test]
+    fn small_bodies_stay_as_they_are() {
+        let small = vec![b'a'; MIN_COMPRESS_BYTES - 1];
+        let e = Encoded::new(Coding::Zstd, small.clone()).unwrap();
+        assert_eq!((e.coding, e.body), (Coding::Identity, small));
+        let e = Encoded::new(Coding::Zstd, vec![b'a'; MIN_COMPRESS_BYTES]).unwrap();
+        assert_eq!(e.coding, Coding::Zstd);
+    }
+}
