@@ -1,14 +1,15 @@
 //! Ratio against CPU of each coding's levels on the answers given as files (the service's
 //! answers saved by bench/compression_levels.sh): for each file, coding and level, the compressed
-//! size, the ratio to the plain bytes and the median time of one compression (of `REPEATS`, on
-//! one core). The table of docs/compression.md is this program's output.
+//! size, the ratio to the plain bytes and the mean CPU time of one compression (the thread's own
+//! CPU time, so a busy machine preempting it does not count). The table of docs/compression.md is this program's output.
 //!
 //! `cargo run --release --example compression_levels -- FILE...`
 
 use std::io::Write;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-const REPEATS: usize = 15;
+const REPEATS: u32 = 5;
+const MIN_CPU: Duration = Duration::from_millis(400);
 
 fn gzip(body: &[u8], level: u32) -> Vec<u8> {
     let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::new(level));
@@ -30,18 +31,25 @@ fn zstd(body: &[u8], level: i32) -> Vec<u8> {
     zstd::bulk::compress(body, level).unwrap()
 }
 
-/// The compressed bytes and the median time of `REPEATS` compressions.
+/// CPU time this thread has run (Linux: the first field of /proc/thread-self/schedstat, in ns):
+/// CPU, not wall time, so that other work on the machine preempting this thread does not count.
+fn thread_cpu() -> Duration {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").expect("Linux schedstat");
+    let ns: u64 = s.split_whitespace().next().unwrap().parse().unwrap();
+    Duration::from_nanos(ns)
+}
+
+/// The compressed bytes and the mean CPU time of one compression, over at least `REPEATS` and
+/// at least `MIN_CPU` of CPU (the scheduler counts a thread's time in ticks of a few ms).
 fn measure(f: &dyn Fn() -> Vec<u8>) -> (Vec<u8>, Duration) {
     let out = f();
-    let mut times: Vec<Duration> = (0..REPEATS)
-        .map(|_| {
-            let t = Instant::now();
-            std::hint::black_box(f());
-            t.elapsed()
-        })
-        .collect();
-    times.sort_unstable();
-    (out, times[REPEATS / 2])
+    let start = thread_cpu();
+    let mut n = 0u32;
+    while n < REPEATS || thread_cpu() - start < MIN_CPU {
+        std::hint::black_box(f());
+        n += 1;
+    }
+    (out, (thread_cpu() - start) / n)
 }
 
 fn main() {
@@ -50,7 +58,7 @@ fn main() {
         eprintln!("usage: compression_levels FILE...");
         std::process::exit(2);
     }
-    println!("| answer | coding | level | bytes | ratio | ms per answer | MB/s |");
+    println!("| answer | coding | level | bytes | ratio | CPU ms per answer | MB/s of CPU |");
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: |");
     for file in &files {
         let body = std::fs::read(file).unwrap_or_else(|e| panic!("{file}: {e}"));

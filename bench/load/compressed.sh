@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Compressed answers at full speed (issue 22): the 20 k-sample CSV (2 km at 0.1 m, 300 KB; its
-# answer is 185 KB of JSON) POSTed to /v1/analyses by wrk, $CONNECTIONS connections for
+# answer is 201 KB of JSON) POSTed to /v1/analyses by wrk, $CONNECTIONS connections for
 # $DURATION s after a 3 s warm-up, with three Accept-Encoding headers, one after the other on the
 # same server:
 #   none                     -- wrk, curl;

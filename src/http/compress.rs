@@ -9,7 +9,7 @@
 //!   when `identity;q=0` (or `*;q=0`) refuses it and nothing else is acceptable, and that is what
 //!   this service does: an answer the client may decline beats a 406 it cannot.
 //! * [`Encoded::new`] compresses a body at the levels [`ZSTD_LEVEL`], [`BROTLI_QUALITY`] and
-//!   [`GZIP_LEVEL`] (chosen by measuring ratio against CPU on the 185 KB answer of a 20 k-sample
+//!   [`GZIP_LEVEL`] (chosen by measuring ratio against CPU on the 201 KB answer of a 20 k-sample
 //!   profile: docs/compression.md), or leaves it as it is under [`MIN_COMPRESS_BYTES`]. Handlers
 //!   call it inside [`Compute::run`](super::compute::Compute::run), with the analysis: the
 //!   compression is CPU work behind the same semaphore and admission queue, so the async workers
@@ -42,16 +42,16 @@ use std::sync::{Arc, Mutex};
 pub const MIN_COMPRESS_BYTES: usize = 1024;
 
 /// zstd's level (1..=22). See docs/compression.md for the measurement behind each level.
-pub const ZSTD_LEVEL: i32 = 3;
+pub const ZSTD_LEVEL: i32 = 1;
 
 /// Brotli's quality (0..=11).
-pub const BROTLI_QUALITY: u32 = 4;
+pub const BROTLI_QUALITY: u32 = 1;
 
 /// Brotli's window, as log2 of its bytes (10..=24): 4 MiB, past the largest answer.
 pub const BROTLI_WINDOW_LOG2: u32 = 22;
 
 /// gzip's (deflate's) level (0..=9).
-pub const GZIP_LEVEL: u32 = 4;
+pub const GZIP_LEVEL: u32 = 1;
 
 /// How many compressed static answers (path and coding) are kept at most; past it, one is
 /// compressed for each request (still in the bounded work) and not kept.
