@@ -31,7 +31,8 @@ if ! command -v wrk >/dev/null; then
 fi
 command -v wrk >/dev/null || { echo "wrk not found (apt-get install wrk)" >&2; exit 1; }
 
-build
+# NO_BUILD=1: the release binary as it is (when it is known to be fresh).
+[ "${NO_BUILD:-0}" = 1 ] || build
 profile_csv
 machine
 RESULTS=$OUT/compressed.jsonl
