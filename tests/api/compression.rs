@@ -42,6 +42,12 @@ fn decode(coding: &str, body: &[u8]) -> Vec<u8> {
 /// A request, as a function of its `Accept-Encoding` (None: no such header).
 type MakeRequest<'a> = &'a dyn Fn(Option<&str>) -> Request<Body>;
 
+/// A resource to test, by name, and how to ask it.
+type Case<'a> = (
+    &'static str,
+    Box<dyn Fn(Option<&str>) -> Request<Body> + 'a>,
+);
+
 fn post(path: &str, content_type: &str, body: &[u8], accept: Option<&str>) -> Request<Body> {
     let mut r = Request::post(path).header(header::CONTENT_TYPE, content_type);
     if let Some(a) = accept {
@@ -110,7 +116,7 @@ async fn assert_each_coding_gives_the_same_bytes(app: &TestApp, what: &str, make
 async fn each_coding_decodes_to_the_bytes_of_the_answer_without_coding() {
     let app = spawn_app();
     let sorel = read(SOREL);
-    let cases: Vec<(&str, Box<dyn Fn(Option<&str>) -> Request<Body>>)> = vec![
+    let cases: Vec<Case> = vec![
         (
             "the report",
             Box::new(|_| post("/v1/analyses", "text/csv", &sorel, None)),
