@@ -8,6 +8,7 @@ mod axles;
 mod batch;
 mod charts;
 mod comfort;
+mod compression;
 mod deploy;
 mod docs_examples;
 mod endpoints;
