@@ -74,8 +74,8 @@ pub fn running_rms_linear(a: &[f64], dt: f64, tau: f64) -> Vec<f64> {
     let sq: Vec<f64> = a.iter().map(|v| v * v).collect();
     let mut out = Vec::with_capacity(a.len());
     let mut sum = 0.0;
-    for k in 0..sq.len() {
-        sum += sq[k];
+    for (k, &now) in sq.iter().enumerate() {
+        sum += now;
         if k >= n {
             sum -= sq[k - n];
         }

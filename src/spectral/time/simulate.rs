@@ -282,14 +282,13 @@ impl Discrete {
             Output::Displacement(i) => row[i] = 1.0,
             Output::Acceleration(i) => {
                 let m = &self.model;
-                for j in 0..n {
-                    let (mut kq, mut cv) = (0.0, 0.0);
-                    for l in 0..n {
-                        kq += self.minv[(i, l)] * m.stiffness[(l, j)];
-                        cv += self.minv[(i, l)] * m.damping[(l, j)];
-                    }
-                    row[j] = -kq;
-                    row[n + j] = -cv;
+                let mk = &self.minv * &m.stiffness;
+                let mc = &self.minv * &m.damping;
+                for (r, v) in row[..n].iter_mut().zip(mk.row(i).iter()) {
+                    *r = -v;
+                }
+                for (r, v) in row[n..2 * n].iter_mut().zip(mc.row(i).iter()) {
+                    *r = -v;
                 }
                 for (w, wheel) in m.wheels.iter().enumerate() {
                     row[2 * n + w] = self.minv[(i, wheel.dof)] * wheel.tyre_stiffness_n_m;
@@ -347,28 +346,25 @@ impl Discrete {
         let mut du = vec![0.0; nw];
         let mut stepper = Stepper::new(self);
         for k in 0..len {
-            for w in 0..nw {
-                let now = inputs[w][k];
+            for (w, series) in inputs.iter().enumerate() {
+                let now = series[k];
                 du[w] = if k == 0 {
                     0.0
                 } else {
-                    (now - inputs[w][k - 1]) / self.dt_s
+                    (now - series[k - 1]) / self.dt_s
                 };
                 u[w] = now;
             }
             for (series, row) in out.iter_mut().zip(&rows) {
-                let mut y = 0.0;
-                for j in 0..ns {
-                    y += row[j] * x[j];
-                }
-                for w in 0..nw {
-                    y += row[ns + w] * u[w] + row[ns + nw + w] * du[w];
-                }
+                let dot = |r: &[f64], v: &[f64]| r.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+                let y = dot(&row[..ns], x.as_slice())
+                    + dot(&row[ns..ns + nw], &u)
+                    + dot(&row[ns + nw..], &du);
                 series.push(y);
             }
             if k + 1 < len {
-                for w in 0..nw {
-                    stepper.next_input[w] = inputs[w][k + 1];
+                for (slot, series) in stepper.next_input.iter_mut().zip(inputs) {
+                    *slot = series[k + 1];
                 }
                 stepper.step(x.as_mut_slice(), &u);
             }
@@ -388,9 +384,10 @@ impl Discrete {
         let mut stepper = Stepper::new(self);
         let mut u = vec![0.0; nw];
         for k in 1..len {
-            for w in 0..nw {
-                u[w] = inputs[w][k - 1];
-                stepper.next_input[w] = inputs[w][k];
+            for ((now, next), series) in u.iter_mut().zip(stepper.next_input.iter_mut()).zip(inputs)
+            {
+                *now = series[k - 1];
+                *next = series[k];
             }
             let (done, rest) = out.split_at_mut(k * ns);
             let x = &mut rest[..ns];
