@@ -16,6 +16,15 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some(Command::Vibration(args)) => {
+            match ridespec::cli::vibration(&args, &mut std::io::stdout().lock()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("ridespec vibration: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Some(Command::Openapi) => {
             println!(
                 "{}",

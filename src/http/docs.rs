@@ -3,7 +3,7 @@
 
 use super::error::Problem;
 use super::state::AppState;
-use super::{analyses, charts, iso8608, ops, vehicle};
+use super::{analyses, charts, iso8608, ops, vehicle, vibration};
 use crate::spectral::DistanceUnits;
 use std::collections::BTreeMap;
 use utoipa::openapi::{self, ContentBuilder, Ref, RefOr, ResponseBuilder};
@@ -29,6 +29,7 @@ use utoipa_axum::routes;
         (name = "analyses", description = "The full analysis of a measured profile"),
         (name = "vehicle", description = "The half-car alone"),
         (name = "iso8608", description = "ISO 8608 roughness classes"),
+        (name = "vibration", description = "Measured acceleration records (ISO 2631-1, ISO 8041-1)"),
         (name = "operations", description = "Health, readiness and metrics")
     ),
     // `DistanceUnits` is only a query parameter's schema, which no body schema brings in.
@@ -44,6 +45,7 @@ pub(crate) fn api_router() -> OpenApiRouter<AppState> {
         .routes(routes!(vehicle::response))
         .routes(routes!(vehicle::presets))
         .routes(routes!(iso8608::classes))
+        .routes(routes!(vibration::create))
         .routes(routes!(ops::healthz))
         .routes(routes!(ops::readyz))
         .routes(routes!(ops::metrics))

@@ -2,7 +2,7 @@
 //!
 //! * [`analyses`] — `POST /v1/analyses`; [`charts`] — `POST /v1/charts/{kind}`; [`vehicle`] —
 //!   `/v1/vehicle/*`; [`iso8608`] — the classes; [`ops`] — health, readiness, metrics; [`page`] —
-//!   `GET /`, the page for a person, with its assets beside it.
+//!   `GET /`, the page for a person, with its assets beside it; [`vibration`] — `POST /v1/vibration`.
 //! * [`body`] — media types, bounded and streamed bodies, the JSON extractor; [`encoding`] —
 //!   `Content-Encoding: gzip` bodies, inflated within the body limit.
 //! * [`error`] — every failure as a problem document; [`docs`] — the OpenAPI document.
@@ -23,6 +23,7 @@ pub mod server;
 pub mod settings;
 pub mod state;
 pub mod vehicle;
+pub mod vibration;
 
 pub use docs::openapi;
 pub use server::serve;

@@ -14,6 +14,7 @@
 //! * [`query`] — an upload's query string (and the CLI's flags).
 //! * [`road`] — the vehicle-alone requests and their model roads.
 //! * [`schema`] — the schemas a derive cannot write.
+//! * [`vibration`] — an acceleration record (`/v1/vibration`), JSON or text, into the core's record.
 //!
 //! Every bound is checked once, where the core type is made ([`Profile`], [`HalfCar`],
 //! [`Speeds`](crate::spectral::Speeds), [`FrequencyGrid`](crate::spectral::FrequencyGrid),
@@ -31,6 +32,7 @@ pub mod road;
 pub mod schema;
 pub mod sweep;
 pub mod vehicle;
+pub mod vibration;
 
 pub use iri::{ContinuousInput, IriInput, RoughnessInput};
 pub use json::parse_json;

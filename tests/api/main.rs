@@ -21,3 +21,4 @@ mod roughness;
 mod socket;
 mod tables;
 mod uploads;
+mod vibration;

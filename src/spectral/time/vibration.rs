@@ -120,8 +120,9 @@ pub struct AxisFigures {
     pub figures: RecordFigures,
 }
 
-/// The answer for a record.
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+/// The answer for a record (its OpenAPI schema is written out in `src/http/vibration.rs` as the
+/// two forms it takes, one record or several axes, which a test holds to this serialisation).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VibrationReport {
     /// Samples per second (Hz).
     pub sample_rate_hz: f64,
@@ -132,11 +133,9 @@ pub struct VibrationReport {
     /// The running RMS integration time (s).
     pub running_rms_tau_s: f64,
     /// `m/s^2`, or `rad/s^2` for a rotational record.
-    #[schema(value_type = String, example = "m/s^2")]
     pub unit: &'static str,
     /// The figures of a single record (absent for several axes).
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    #[schema(inline)]
     pub record: Option<RecordFigures>,
     /// The figures per axis (several axes only).
     #[serde(skip_serializing_if = "Option::is_none")]
