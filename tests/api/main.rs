@@ -25,3 +25,4 @@ mod roughness;
 mod socket;
 mod tables;
 mod uploads;
+mod vibration;
