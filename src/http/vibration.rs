@@ -112,6 +112,7 @@ pub enum VibrationAnswer {
 )]
 pub async fn create(State(state): State<AppState>, req: Request) -> Result<Response, AppError> {
     let admission = state.compute.admit()?;
+    let coding = super::compress::negotiate(req.headers());
     let query = VibrationQuery::parse(req.uri().query())?;
     let kind = media_type(req.headers());
     let text = match kind {
@@ -129,15 +130,20 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
     let bytes = read_limited(&parts.headers, body, state.settings.body_limit_bytes).await?;
     let body = state
         .compute
-        .run(&admission, move || -> Result<Vec<u8>, AppError> {
-            let form = if text {
-                VibrationBody::Text(&bytes)
-            } else {
-                VibrationBody::Json(&bytes)
-            };
-            let report = vibration(form, &query)?;
-            serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))
-        })
+        .run(
+            &admission,
+            move || -> Result<super::compress::Encoded, AppError> {
+                let form = if text {
+                    VibrationBody::Text(&bytes)
+                } else {
+                    VibrationBody::Json(&bytes)
+                };
+                let report = vibration(form, &query)?;
+                let body =
+                    serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))?;
+                super::compress::Encoded::new(coding, body)
+            },
+        )
         .await??;
     Ok(json_bytes(body))
 }

@@ -265,3 +265,57 @@ test("a geo-referenced upload draws its route coloured by condition and offers t
     await browser.close();
   }
 });
+
+test("a vehicle on axles: the full car's table filled from its preset, an axle added and removed, its roll on two tracks", async () => {
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: flags });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(String(e)));
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    await page.goto(base + "/");
+    await page.waitForSelector("#vehicle option", { state: "attached" });
+    await page.selectOption("#vehicle", "custom-axles:");
+    assert.equal(await page.isVisible("#axles"), true);
+    const rows = () => page.$$eval("#axles-table tbody tr", (r) => r.length);
+    // Filled from eom-full-car, the presets' vehicle on axles.
+    const presets = await (await fetch(base + "/v1/vehicle/presets")).json();
+    const eom = presets.find((p) => p.name === "eom-full-car").vehicle;
+    assert.equal(await rows(), eom.axles.length);
+    assert.equal(Number(await page.inputValue("#a-axles-1-x_m")), eom.axles[1].x_m);
+    assert.equal(Number(await page.inputValue("#a-roll_inertia_kg_m2")), eom.roll_inertia_kg_m2);
+    // Two axles at least: their remove buttons are off; a third comes behind the last, and goes.
+    assert.equal(await page.isDisabled("#axles-table tbody tr:nth-child(1) button"), true);
+    await page.click("#axles-add");
+    assert.equal(await rows(), 3);
+    assert.equal(Number(await page.inputValue("#a-axles-2-x_m")), Number((eom.axles[1].x_m - 1.3).toFixed(3)));
+    await page.click("#axles-table tbody tr:nth-child(3) button");
+    assert.equal(await rows(), 2);
+    // The two wheel paths of the class C CSV, in mm: seven modes with the body's roll, and a roll RMS.
+    await page.selectOption("#units", "mm");
+    await page.fill("#speeds", "80");
+    await page.setInputFiles("#file", `${root}/examples/profiles/synthetic_class_c.csv`);
+    await run(page);
+    assert.equal(await page.textContent("#status"), "Done.");
+    const modes = await modesOf(page);
+    assert.equal(Object.keys(modes).length, 7, JSON.stringify(modes));
+    assert.ok("body roll" in modes, JSON.stringify(modes));
+    const res = await fetch(base + "/v1/analyses?units=mm&speeds_kmh=80&vehicle=eom-full-car", {
+      method: "POST", headers: { "Content-Type": "text/csv" },
+      body: await readFile(`${root}/examples/profiles/synthetic_class_c.csv`),
+    });
+    const report = await res.json();
+    const roll = await page.$eval("#speeds-table tbody tr td:last-child", (td) => td.textContent);
+    assertShown(roll, report.responses[0].roll_acceleration_rms_rad_s2, "roll RMS");
+    // A bad value is the service's problem, shown on its input.
+    await page.fill("#a-axles-1-x_m", "3");
+    await run(page);
+    assert.equal(await page.getAttribute("#a-axles-1-x_m", "aria-invalid"), "true");
+    await page.fill("#a-axles-1-x_m", String(eom.axles[1].x_m));
+    await run(page);
+    await page.screenshot({ path: `${out}/page-axles.png`, fullPage: true });
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

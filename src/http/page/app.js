@@ -32,6 +32,27 @@ const AXLE_PARAMS = [
   ["tyre_damping_n_s_m", "Tyre damping", "N·s/m"],
 ];
 const AXLES = ["front", "rear"];
+// A vehicle on axles (`vehicle.axles`): the body's three, then per axle its position, track and
+// each wheel's parameters, as the API names them, with the labels and units of the axles table.
+const AXLE_BODY_PARAMS = [
+  ["body_mass_kg", "Body mass", "kg"],
+  ["pitch_inertia_kg_m2", "Pitch inertia", "kg·m²"],
+  ["roll_inertia_kg_m2", "Roll inertia", "kg·m²"],
+];
+const AXLE_ROW_PARAMS = [
+  ["x_m", "Ahead of CG", "m"],
+  ["track_width_m", "Track width", "m"],
+  ["suspension_stiffness_n_m", "Spring", "N/m"],
+  ["suspension_damping_n_s_m", "Damper", "N·s/m"],
+  ["unsprung_mass_kg", "Unsprung", "kg"],
+  ["tyre_stiffness_n_m", "Tyre", "N/m"],
+  ["tyre_damping_n_s_m", "Tyre damping", "N·s/m"],
+  ["anti_roll_stiffness_n_m_per_rad", "Anti-roll", "N·m/rad"],
+];
+const MIN_AXLES = 2;
+const MAX_AXLES = 5;
+// The vehicle select's value for "Custom vehicle on axles".
+const CUSTOM_AXLES = "custom-axles:";
 // The vehicle select's value for "Custom parameters": never a preset name (those are lower-case
 // words and hyphens).
 const CUSTOM = "custom:";
@@ -74,6 +95,8 @@ function clearProblem() {
 // input of the custom parameters.
 function controlOf(field) {
   if (!field) return null;
+  const axle = document.querySelector('#axles input[data-field="' + CSS.escape(field) + '"]');
+  if (axle && !$("axles").hidden) return axle;
   const param = document.querySelector('#params input[data-field="' + CSS.escape(field) + '"]');
   if (param && !$("params").hidden) return param;
   const id = FIELD_CONTROLS[field] || FIELD_CONTROLS[field.split(/[.[]/)[0]];
@@ -131,6 +154,7 @@ function needs(name) {
 // field is left out (the service names what is missing; tyre damping defaults to 0); text that is
 // not a number is refused here, naming the field as the service would.
 function customVehicle() {
+  if ($("vehicle").value === CUSTOM_AXLES) return axlesVehicle();
   if ($("vehicle").value !== CUSTOM) return null;
   const vehicle = { front: {}, rear: {} };
   for (const input of document.querySelectorAll("#params input[data-field]")) {
@@ -144,6 +168,110 @@ function customVehicle() {
     target[key] = v;
   }
   return vehicle;
+}
+
+// The axles table as the API's `vehicle` object: the body's values and one object per row. A
+// blank field is left out (the service names what is missing); text that is not a number is
+// refused here, naming the field as the service would.
+function axlesVehicle() {
+  const vehicle = { axles: [] };
+  for (const input of document.querySelectorAll("#axles input[data-field]")) {
+    const text = input.value.trim();
+    const m = input.dataset.field.match(/^vehicle\.(?:axles\[(\d+)\]\.)?(.+)$/);
+    if (m[1] !== undefined) vehicle.axles[Number(m[1])] ??= {};
+    if (text === "") continue;
+    const v = Number(text);
+    if (!Number.isFinite(v)) {
+      throw { title: "Invalid input", detail: input.dataset.field + ": is not a number", field: input.dataset.field, value: text };
+    }
+    (m[1] === undefined ? vehicle : vehicle.axles[Number(m[1])])[m[2]] = v;
+  }
+  return vehicle;
+}
+
+function axleInput(field, label) {
+  const el = document.createElement("input");
+  el.id = "a-" + field.replace(/^vehicle\./, "").replace(/[.[\]]+/g, "-").replace(/-$/, "");
+  el.dataset.field = field;
+  el.inputMode = "decimal";
+  el.autocomplete = "off";
+  el.setAttribute("aria-label", label);
+  return el;
+}
+
+// The axles form, made once: the body's three inputs and the table's header.
+function buildAxles() {
+  const body = $("axles-body");
+  for (const [name, label, unit] of AXLE_BODY_PARAMS) {
+    const l = document.createElement("label");
+    l.append(label + " (" + unit + ")", axleInput("vehicle." + name, label + " (" + unit + ")"));
+    body.appendChild(l);
+  }
+  const head = $("axles-table").tHead.rows[0];
+  for (const text of ["Axle", ...AXLE_ROW_PARAMS.map(([, label, unit]) => label + " (" + unit + ")"), ""]) {
+    const th = document.createElement("th");
+    th.scope = "col";
+    th.textContent = text;
+    head.appendChild(th);
+  }
+}
+
+// The table's rows renumbered after an axle is added or removed: each row's inputs name their
+// axle's index (`vehicle.axles[1].x_m`), and the add and remove buttons follow the bounds.
+function renumberAxles() {
+  const rows = [...$("axles-table").tBodies[0].rows];
+  rows.forEach((tr, i) => {
+    tr.cells[0].textContent = String(i + 1);
+    tr.querySelectorAll("input").forEach((input) => {
+      const key = input.dataset.field.replace(/^vehicle\.axles\[\d+\]\./, "");
+      const label = input.getAttribute("aria-label").replace(/^Axle \d+/, "Axle " + (i + 1));
+      const fresh = axleInput("vehicle.axles[" + i + "]." + key, label);
+      input.id = fresh.id;
+      input.dataset.field = fresh.dataset.field;
+      input.setAttribute("aria-label", label);
+    });
+    tr.querySelector("button").disabled = rows.length <= MIN_AXLES;
+  });
+  $("axles-add").disabled = rows.length >= MAX_AXLES;
+}
+
+// One row of the axles table, filled from `axle` (an object of the API's names) when given.
+function addAxle(axle) {
+  const tbody = $("axles-table").tBodies[0];
+  if (tbody.rows.length >= MAX_AXLES) return;
+  const i = tbody.rows.length;
+  const tr = document.createElement("tr");
+  const th = document.createElement("th");
+  th.scope = "row";
+  tr.appendChild(th);
+  for (const [name, label, unit] of AXLE_ROW_PARAMS) {
+    const td = document.createElement("td");
+    const input = axleInput("vehicle.axles[" + i + "]." + name, "Axle " + (i + 1) + " " + label + " (" + unit + ")");
+    const v = axle ? axle[name] : undefined;
+    input.value = v === undefined ? "" : String(v);
+    td.appendChild(input);
+    tr.appendChild(td);
+  }
+  const td = document.createElement("td");
+  const remove = document.createElement("button");
+  remove.type = "button";
+  remove.className = "link";
+  remove.textContent = "Remove";
+  remove.addEventListener("click", () => { tr.remove(); renumberAxles(); });
+  td.appendChild(remove);
+  tr.appendChild(td);
+  tbody.appendChild(tr);
+  renumberAxles();
+}
+
+// The axles form filled from the preset `name` (a vehicle on axles).
+function fillAxles(name) {
+  const v = presets.get(name);
+  if (!v || !v.axles) return;
+  for (const [key] of AXLE_BODY_PARAMS) $("a-" + key).value = String(v[key]);
+  $("axles-table").tBodies[0].replaceChildren();
+  v.axles.forEach((a) => addAxle(a));
+  $("axles-from").textContent = "Filled from the preset " + name + "; edit any value.";
 }
 
 // Where a parameter input's value sits in a `vehicle` object: the object (the vehicle or one of
@@ -208,7 +336,8 @@ function buildParams() {
 
 function fillParams(name) {
   const v = presets.get(name);
-  if (!v) return;
+  // The half-car's form: a vehicle on axles fills the axles form instead.
+  if (!v || v.axles) return;
   basePreset = name;
   for (const input of document.querySelectorAll("#params input[data-field]")) {
     const [target, key] = slot(v, input);
@@ -223,11 +352,25 @@ function fillParams(name) {
 // Choosing "Custom parameters" shows them, filled from the preset chosen before (or the last one
 // they were filled from, so that switching back and forth keeps the edits).
 let lastPreset = null;
+let axlesFilled = false;
 function vehicleChanged() {
-  const custom = $("vehicle").value === CUSTOM;
-  if (custom && lastPreset !== basePreset) fillParams(lastPreset);
-  if (!custom) lastPreset = $("vehicle").value;
+  const value = $("vehicle").value;
+  const custom = value === CUSTOM;
+  const axles = value === CUSTOM_AXLES;
+  // Each form is filled from the preset chosen before when it is of its model, else from the
+  // first preset that is.
+  const of = (onAxles) => (!!presets.get(lastPreset)?.axles === onAxles
+    ? lastPreset
+    : [...presets].find(([, v]) => !!v.axles === onAxles)?.[0]);
+  if (custom && lastPreset !== basePreset) fillParams(of(false));
+  if (axles && !axlesFilled) {
+    const chosen = of(true);
+    if (chosen) fillAxles(chosen);
+    axlesFilled = true;
+  }
+  if (!custom && !axles) lastPreset = value;
   $("params").hidden = !custom;
+  $("axles").hidden = !axles;
 }
 
 function distanceUnitsChanged() {
@@ -252,6 +395,12 @@ async function loadPresets() {
       o.value = CUSTOM;
       o.textContent = "Custom parameters…";
       sel.appendChild(o);
+      if ([...presets.values()].some((v) => v.axles)) {
+        const a = document.createElement("option");
+        a.value = CUSTOM_AXLES;
+        a.textContent = "Custom vehicle on axles…";
+        sel.appendChild(a);
+      }
       lastPreset = sel.options[0].value;
     }
   } catch (e) {
@@ -309,11 +458,17 @@ function summary(report, vehicleName) {
   speeds.replaceChildren();
   for (const r of report.responses) {
     const c = r.comfort || {};
-    const load = r.tyre_load || { front: {}, rear: {} };
     const reaction = (c.reactions || []).map((x) => x.replace(/_/g, " ")).join(" / ") || "–";
+    // The front and rear axle's DLC: the half-car's wheels, or on axles the larger of the first
+    // and of the last axle's two wheels.
+    const wheels = Object.values(r.tyre_load || {});
+    const worst = (ws) => (ws.length ? Math.max(...ws.map((w) => w.dlc)) : null);
+    const [front, rear] = wheels.length > 2
+      ? [worst(wheels.slice(0, 2)), worst(wheels.slice(-2))]
+      : [wheels.length ? wheels[0].dlc : null, wheels.length ? wheels[wheels.length - 1].dlc : null];
     row(speeds, [String(r.speed_kmh), fmt(r.vertical_acceleration_rms_m_s2), fmt(r.pitch_acceleration_rms_rad_s2),
       fmt(c.weighted_vertical_rms_m_s2), fmt(c.vibration_total_value_m_s2), reaction,
-      fmt(load.front.dlc), fmt(load.rear.dlc)]).cells[5].className = "";
+      fmt(front), fmt(rear), fmt(r.roll_acceleration_rms_rad_s2)]).cells[5].className = "";
   }
   $("warnings").textContent = report.warnings.length ? "Warnings: " + report.warnings.join("; ") : "";
 }
@@ -543,6 +698,13 @@ $("form").addEventListener("submit", analyse);
 $("vehicle").addEventListener("change", vehicleChanged);
 $("distance-units").addEventListener("change", distanceUnitsChanged);
 $("params-reset").addEventListener("click", () => fillParams(basePreset));
+$("axles-add").addEventListener("click", () => {
+  const rows = $("axles-table").tBodies[0].rows;
+  // A new axle behind the last, alike but 1.3 m further back (edit any value).
+  const last = axlesVehicle().axles[rows.length - 1] || {};
+  addAxle({ ...last, x_m: last.x_m !== undefined ? Number((last.x_m - 1.3).toFixed(3)) : undefined });
+});
 buildParams();
+buildAxles();
 distanceUnitsChanged();
 loadPresets();

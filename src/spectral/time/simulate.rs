@@ -61,11 +61,16 @@ impl LinearModel {
     pub fn of(system: &crate::spectral::vehicle::System) -> Result<Self, InvalidInput> {
         let n = system.n();
         let mass: Vec<f64> = (0..n * n)
-            .map(|ij| if ij / n == ij % n { system.mass[ij / n] } else { 0.0 })
+            .map(|ij| {
+                if ij / n == ij % n {
+                    system.mass[ij / n]
+                } else {
+                    0.0
+                }
+            })
             .collect();
-        let row_major = |m: &DMatrix<f64>| -> Vec<f64> {
-            (0..n * n).map(|ij| m[(ij / n, ij % n)]).collect()
-        };
+        let row_major =
+            |m: &DMatrix<f64>| -> Vec<f64> { (0..n * n).map(|ij| m[(ij / n, ij % n)]).collect() };
         let wheels: Vec<Wheel> = system
             .wheels
             .iter()
@@ -75,7 +80,12 @@ impl LinearModel {
                 tyre_damping_n_s_m: w.tyre_damping_n_s_m,
             })
             .collect();
-        Self::new(&mass, &row_major(&system.damping), &row_major(&system.stiffness), &wheels)
+        Self::new(
+            &mass,
+            &row_major(&system.damping),
+            &row_major(&system.stiffness),
+            &wheels,
+        )
     }
 
     /// The model from M, C, K (each n x n, row-major) and its wheels.
