@@ -14,7 +14,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use ridespec::spectral::halfcar;
 use ridespec::spectral::synthetic::iso_profile;
-use ridespec::spectral::time::simulate::{wheel_inputs, LinearModel, Output, Wheel};
+use ridespec::spectral::time::simulate::{wheel_inputs, LinearModel, Output};
 use ridespec::spectral::time::{figures, Filter, WeightingName};
 use std::hint::black_box;
 use std::time::Duration;
@@ -23,22 +23,13 @@ const SAMPLES: usize = 2_000_000;
 const DX: f64 = 0.25;
 
 fn half_car() -> LinearModel {
-    let mut v = halfcar::preset("barbosa-2011").expect("the default preset");
+    let mut v = halfcar::barbosa_2011();
     v.front.tyre_damping_n_s_m = 250.0;
     v.rear.tyre_damping_n_s_m = 250.0;
-    let flat = |a: [[f64; 4]; 4]| a.iter().flatten().copied().collect::<Vec<_>>();
-    let wheel = |dof, a: halfcar::Axle| Wheel {
-        dof,
-        tyre_stiffness_n_m: a.tyre_stiffness_n_m,
-        tyre_damping_n_s_m: a.tyre_damping_n_s_m,
-    };
-    LinearModel::new(
-        &flat(v.mass()),
-        &flat(v.damping()),
-        &flat(v.stiffness()),
-        &[wheel(2, v.front), wheel(3, v.rear)],
-    )
-    .expect("a valid model")
+    let system = halfcar::HalfCar::new(v, "vehicle")
+        .expect("the default preset")
+        .system();
+    LinearModel::of(&system).expect("a valid model")
 }
 
 fn bench_time(c: &mut Criterion) {

@@ -387,8 +387,10 @@ fn a_symmetric_car_on_identical_tracks_does_not_roll_and_is_the_doubled_half_car
     let (full, half) = symmetric_full_car();
     let z = class_c(8192, 7);
     let profile = two_tracks(z.clone(), z.clone());
-    let mut options = AnalysisOptions::default();
-    options.speeds = Some(Speeds::new(vec![25.6, 60.0, 120.0]).unwrap());
+    let options = AnalysisOptions {
+        speeds: Some(Speeds::new(vec![25.6, 60.0, 120.0]).unwrap()),
+        ..AnalysisOptions::default()
+    };
     let on = analyze(&profile, &on_axles(full.clone()), &options).unwrap();
     let hc = analyze(&profile, &Model::HalfCar(half), &options).unwrap();
     for (a, h) in on.responses.iter().zip(&hc.responses) {
@@ -447,8 +449,10 @@ fn anti_phase_tracks_excite_roll_alone() {
     let (full, _) = symmetric_full_car();
     let z = class_c(8192, 11);
     let minus: Vec<f64> = z.iter().map(|x| -x).collect();
-    let mut options = AnalysisOptions::default();
-    options.speeds = Some(Speeds::new(vec![40.0, 100.0]).unwrap());
+    let options = AnalysisOptions {
+        speeds: Some(Speeds::new(vec![40.0, 100.0]).unwrap()),
+        ..AnalysisOptions::default()
+    };
     let anti = analyze(
         &two_tracks(z.clone(), minus),
         &on_axles(full.clone()),

@@ -229,10 +229,10 @@ impl<'a> RoadInput<'a> {
                 }
                 let nu = 0.5 * waviness;
                 let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
-                for i in 0..lines {
-                    for j in 0..lines {
-                        let b = (self.line_y[i] - self.line_y[j]).abs();
-                        s[i][j] = Complex64::from(su * coherence::isotropic(nu, 2.0 * PI * n * b));
+                for (row, yi) in s.iter_mut().zip(&self.line_y) {
+                    for (cell, yj) in row.iter_mut().zip(&self.line_y) {
+                        let b = (yi - yj).abs();
+                        *cell = Complex64::from(su * coherence::isotropic(nu, 2.0 * PI * n * b));
                     }
                 }
                 ldl(&s, lines, &mut c);

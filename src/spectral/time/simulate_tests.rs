@@ -130,8 +130,8 @@ fn the_half_car_matches_lsim_with_tyre_damping() {
     // The half-car's system is the fixture's (the Hessians of SPEC §1.5's energies in numpy).
     for (name, theirs) in [("M", &case["m"]), ("C", &case["c"]), ("K", &case["k"])] {
         let theirs = matrix(theirs);
-        for i in 0..4 {
-            for j in 0..4 {
+        for (i, row) in theirs.iter().enumerate().take(4) {
+            for (j, &want) in row.iter().enumerate().take(4) {
                 let ours = match name {
                     "M" if i == j => system.mass[i],
                     "M" => 0.0,
@@ -139,7 +139,7 @@ fn the_half_car_matches_lsim_with_tyre_damping() {
                     _ => system.stiffness[(i, j)],
                 };
                 assert!(
-                    (ours - theirs[i][j]).abs() <= 1e-9 * theirs[i][j].abs().max(1.0),
+                    (ours - want).abs() <= 1e-9 * want.abs().max(1.0),
                     "{name}[{i}][{j}]"
                 );
             }

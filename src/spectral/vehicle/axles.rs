@@ -6,9 +6,8 @@
 //! a wheel at (x, y) moves z_b + x theta + y phi; the left wheel of axle i sits at y = +t_i/2 on
 //! the left track, the right at y = -t_i/2 on the right track. With
 //! T = 1/2 (m_b z_b'^2 + J_y theta'^2 + J_x phi'^2 + sum m_u z_u'^2) and
-//! V = 1/2 sum_wheels [k_s (z_b + x theta + y phi - z_u)^2 + k_t (z_u - u)^2]
-//!   + 1/2 sum_axles k_phi (phi - (z_uL - z_uR)/t)^2
-//! (the dissipation function likewise with c_s, c_t), Lagrange gives M q'' + C q' + K q = f(u, u').
+//! V = 1/2 sum_wheels [k_s (z_b + x theta + y phi - z_u)^2 + k_t (z_u - u)^2] plus
+//! 1/2 sum_axles k_phi (phi - (z_uL - z_uR)/t)^2 (the dissipation function likewise with c_s, c_t), Lagrange gives M q'' + C q' + K q = f(u, u').
 //! The axles are independent (no tandem load sharing).
 
 use super::halfcar::{MAX_LENGTH_M, MAX_PARAMETER, MIN_MASS};
