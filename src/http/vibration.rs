@@ -91,6 +91,7 @@ pub enum VibrationAnswer {
 #[utoipa::path(
     post,
     path = "/v1/vibration",
+    operation_id = "vibration",
     tag = "vibration",
     params(VibrationQuery),
     request_body(

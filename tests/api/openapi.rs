@@ -76,3 +76,24 @@ fn openapi_has_no_dangling_ref() {
         assert!(dangling.is_empty(), "dangling $ref: {dangling:?}");
     }
 }
+
+#[test]
+fn every_operation_id_is_unique() {
+    // Client generators name their functions by operationId; two alike is an invalid document
+    // (openapi-spec-validator refuses it).
+    let doc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{MANIFEST}/openapi/openapi.json")).unwrap(),
+    )
+    .unwrap();
+    let mut seen = std::collections::BTreeSet::new();
+    for (path, ops) in doc["paths"].as_object().unwrap() {
+        for (method, op) in ops.as_object().unwrap() {
+            if let Some(id) = op.get("operationId").and_then(|v| v.as_str()) {
+                assert!(
+                    seen.insert(id.to_string()),
+                    "{method} {path}: operationId {id} used twice"
+                );
+            }
+        }
+    }
+}
