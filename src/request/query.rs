@@ -270,7 +270,7 @@ impl UploadQuery {
             iri_units: self.iri_units,
             comfort: (self.seat_x_m.is_some() || self.seat_y_m.is_some()).then(|| ComfortInput {
                 seat_x_m: self.seat_x_m.unwrap_or(0.0),
-                seat_y_m: self.seat_y_m.unwrap_or(0.0),
+                seat_y_m: self.seat_y_m,
             }),
             speeds: self
                 .speeds

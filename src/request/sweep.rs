@@ -22,9 +22,8 @@ pub struct ComfortInput {
     pub seat_x_m: f64,
     /// Distance of the seat point left of the CG (m; negative is right), from -100 to 100;
     /// default 0. It matters to a vehicle on axles, which rolls.
-    #[serde(default)]
-    #[schema(minimum = -100.0, maximum = 100.0, default = 0.0)]
-    pub seat_y_m: f64,
+    #[schema(minimum = -100.0, maximum = 100.0)]
+    pub seat_y_m: Option<f64>,
 }
 
 impl ComfortInput {
@@ -34,7 +33,7 @@ impl ComfortInput {
     /// As [`Comfort::at`].
     pub fn resolve(input: Option<&Self>) -> Result<Comfort, InvalidInput> {
         input.map_or(Ok(Comfort::default()), |c| {
-            Comfort::at(c.seat_x_m, c.seat_y_m)
+            Comfort::at(c.seat_x_m, c.seat_y_m.unwrap_or(0.0))
         })
     }
 }

@@ -64,8 +64,10 @@ test("the page analyses the Sorel profile and shows its IRI, class and charts", 
       const speeds = await page.$$eval("#speeds-table tbody tr", (rows) => rows.map((r) => [...r.cells].map((c) => c.textContent)));
       assert.equal(speeds.length, 3);
       assert.equal(speeds[2][0], "120");
-      assert.equal(speeds[2].length, 8);
+      assert.equal(speeds[2].length, 9);
       for (const i of [1, 2, 3, 4, 6, 7]) assert.match(speeds[2][i], /^[0-9.e-]+$/, `column ${i}: ${speeds[2][i]}`);
+      // The half-car does not roll: its roll column is empty.
+      assert.equal(speeds[2][8], "–");
       assert.match(speeds[2][5], /uncomfortable/);
       await page.screenshot({ path: `${out}/page-${name}.png`, fullPage: true });
       assert.equal(await overflow(page), 0, "nothing wider than the viewport");
@@ -296,7 +298,7 @@ test("a vehicle on axles: the full car's table filled from its preset, an axle a
     await page.fill("#speeds", "80");
     await page.setInputFiles("#file", `${root}/examples/profiles/synthetic_class_c.csv`);
     await run(page);
-    assert.equal(await page.textContent("#status"), "Done.");
+    assert.equal(await page.textContent("#status"), "Done.", await page.textContent("#problem"));
     const modes = await modesOf(page);
     assert.equal(Object.keys(modes).length, 7, JSON.stringify(modes));
     assert.ok("body roll" in modes, JSON.stringify(modes));
@@ -314,7 +316,8 @@ test("a vehicle on axles: the full car's table filled from its preset, an axle a
     await page.fill("#a-axles-1-x_m", String(eom.axles[1].x_m));
     await run(page);
     await page.screenshot({ path: `${out}/page-axles.png`, fullPage: true });
-    assert.deepEqual(errors, []);
+    // The one console error is the browser's note of the refused request.
+    assert.ok(errors.every((e) => /status of 422/.test(e)), errors.join("; "));
   } finally {
     await browser.close();
   }

@@ -130,7 +130,7 @@ function query(extra) {
     const el = $(id);
     const v = el.value.trim();
     // Custom parameters go in the body (an option is given once: the query or the body).
-    if (id === "vehicle" && v === CUSTOM) continue;
+    if (id === "vehicle" && (v === CUSTOM || v === CUSTOM_AXLES)) continue;
     if (v !== "") q.set(el.name, v);
   }
   for (const [k, v] of Object.entries(extra || {})) {
@@ -670,7 +670,7 @@ async function analyse(ev) {
     const base = file.name;
     $("results-title").textContent = "Summary — " + base;
     const sel = $("vehicle");
-    summary(report, sel.value === CUSTOM ? "custom parameters" : sel.value);
+    summary(report, sel.value === CUSTOM ? "custom parameters" : sel.value === CUSTOM_AXLES ? "custom vehicle on axles" : sel.value);
     downloads(text, base.replace(/\.[^.]*$/, ""));
     $("results").hidden = false;
     $("status").textContent = "Drawing the charts…";

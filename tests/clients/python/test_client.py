@@ -65,7 +65,8 @@ def test_a_json_analysis_parses_as_a_typed_report(client):
         assert typed.vertical_acceleration_rms_m_s2 == sent["vertical_acceleration_rms_m_s2"]
         assert typed.vertical_acceleration_rms_m_s2 > 0
         assert typed.comfort.vibration_total_value_m_s2 == sent["comfort"]["vibration_total_value_m_s2"]
-        assert typed.tyre_load.front.dlc == sent["tyre_load"]["front"]["dlc"]
+        # Keyed by wheel (`front`, `rear`; `axle_1_left`, ... on axles).
+        assert typed.tyre_load["front"].dlc == sent["tyre_load"]["front"]["dlc"]
     # Nothing the server sent is outside the model: the typed report writes back the same JSON.
     assert report.to_dict() == raw
 

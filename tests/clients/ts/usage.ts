@@ -20,7 +20,7 @@ export function analysisRequest(elevations: number[]): AnalysisRequest {
     speeds_kmh: [25.6, 120],
     iri: { segment_length_m: 100, continuous: { step_m: 1 } },
     iri_units: "in_per_mi",
-    comfort: { seat_x_m: 0.6 },
+    comfort: { seat_x_m: 0.6, seat_y_m: 0 },
   };
   return request;
 }
@@ -74,7 +74,8 @@ export function tile(report: Report): Tile {
       speedKmh: r.speed_kmh,
       verticalMS2: r.vertical_acceleration_rms_m_s2 ?? null,
       vibrationTotalMS2: r.comfort?.vibration_total_value_m_s2 ?? null,
-      dlcFront: r.tyre_load?.front.dlc ?? null,
+      // Keyed by wheel: `front` and `rear` for the half-car, `axle_1_left`, ... on axles.
+      dlcFront: r.tyre_load?.front?.dlc ?? null,
     })),
   };
 }
