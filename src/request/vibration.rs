@@ -35,12 +35,15 @@ fn weighting_name<'de, D: Deserializer<'de>>(d: D) -> Result<Option<WeightingNam
 pub struct AxesInput {
     /// Fore-and-aft acceleration (m/s^2), weighted Wd.
     #[serde(default, deserialize_with = "present")]
+    #[schema(schema_with = record_schema)]
     pub x: Option<Vec<f64>>,
     /// Lateral acceleration (m/s^2), weighted Wd.
     #[serde(default, deserialize_with = "present")]
+    #[schema(schema_with = record_schema)]
     pub y: Option<Vec<f64>>,
     /// Vertical acceleration (m/s^2), weighted Wk.
     #[serde(default, deserialize_with = "present")]
+    #[schema(schema_with = record_schema)]
     pub z: Option<Vec<f64>>,
 }
 
@@ -76,6 +79,19 @@ impl FactorsInput {
     }
 }
 
+/// A record's samples: 2 to [`MAX_RECORD_SAMPLES`], each within [`MAX_ACCELERATION`] in magnitude.
+fn record_schema() -> utoipa::openapi::schema::Array {
+    use crate::spectral::time::vibration::{
+        MAX_ACCELERATION, MAX_RECORD_SAMPLES, MIN_RECORD_SAMPLES,
+    };
+    super::schema::array(
+        super::schema::number(-MAX_ACCELERATION, MAX_ACCELERATION),
+        MIN_RECORD_SAMPLES,
+        Some(MAX_RECORD_SAMPLES),
+    )
+    .build()
+}
+
 /// An acceleration record: exactly one of `acceleration_m_s2`, `angular_acceleration_rad_s2` and
 /// `axes`.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
@@ -86,11 +102,13 @@ pub struct VibrationRequest {
     /// 100 Hz band-limiting corner is left out, with a warning.
     #[schema(minimum = 1.0, maximum = 100000.0, example = 1000.0)]
     pub sample_rate_hz: f64,
-    /// One translational acceleration record (m/s^2), 2 to 4000000 samples.
+    /// One translational acceleration record (m/s^2), 2 to 4000000 samples, each within 1e6.
     #[serde(default, deserialize_with = "present")]
+    #[schema(schema_with = record_schema)]
     pub acceleration_m_s2: Option<Vec<f64>>,
-    /// One rotational acceleration record (rad/s^2), 2 to 4000000 samples.
+    /// One rotational acceleration record (rad/s^2), 2 to 4000000 samples, each within 1e6.
     #[serde(default, deserialize_with = "present")]
+    #[schema(schema_with = record_schema)]
     pub angular_acceleration_rad_s2: Option<Vec<f64>>,
     /// Several translational axes at once (m/s^2): weighted Wd, Wd, Wk, giving the vibration
     /// total value.

@@ -18,6 +18,9 @@ use utoipa::ToSchema;
 
 /// Most samples in a record (per axis): an hour at 1 kHz fits.
 pub const MAX_RECORD_SAMPLES: usize = 4_000_000;
+/// Largest accepted magnitude of a sample (m/s^2 or rad/s^2): 10^5 g, far beyond any vehicle or
+/// seat record, and small enough that a_w^4 summed over [`MAX_RECORD_SAMPLES`] stays finite.
+pub const MAX_ACCELERATION: f64 = 1e6;
 /// Fewest samples in a record.
 pub const MIN_RECORD_SAMPLES: usize = 2;
 /// Largest accepted multiplying factor k of an axis (ISO 2631-1 uses 0.2 to 1.4).
@@ -171,6 +174,13 @@ fn check_samples(field: &str, x: &[f64]) -> Result<(), InvalidInput> {
             format!("{field}[{i}]"),
             x[i],
             "must be a finite number",
+        ));
+    }
+    if let Some(i) = x.iter().position(|v| v.abs() > MAX_ACCELERATION) {
+        return Err(InvalidInput::new(
+            format!("{field}[{i}]"),
+            x[i],
+            format!("must be within {MAX_ACCELERATION:e} in magnitude"),
         ));
     }
     Ok(())
@@ -357,6 +367,18 @@ mod tests {
         assert_eq!(e.field, "acceleration_m_s2");
         let e = evaluate(&rec(vec![0.0, f64::NAN, 1.0], 1000.0)).unwrap_err();
         assert_eq!(e.field, "acceleration_m_s2[1]");
+        // The largest magnitude is accepted, the next float above it is not (a^4 of 10^5 g
+        // summed over the longest record is still finite).
+        let big = MAX_ACCELERATION;
+        let r = evaluate(&rec(vec![0.0, -big, big, 0.0], 1000.0)).unwrap();
+        let f = r.record.as_ref().unwrap();
+        assert!(f.vdv.is_finite() && f.weighted_rms.is_finite() && f.mtvv_linear.is_finite());
+        let e = evaluate(&rec(
+            vec![0.0, 0.0, f64::from_bits(big.to_bits() + 1)],
+            1000.0,
+        ))
+        .unwrap_err();
+        assert_eq!(e.field, "acceleration_m_s2[2]");
         let e = evaluate(&rec(vec![0.0; 10], 20.0)).unwrap_err();
         assert_eq!(e.field, "sample_rate_hz");
         // At 100 Hz: figures, and the warning that the 100 Hz corner was left out.
