@@ -209,23 +209,20 @@ impl<'a> RoadInput<'a> {
         matches!(self.kind, InputKind::None)
     }
 
-    /// The reported S_u(f) at speed V (m/s) and the factored spectral matrix, `None` where the
-    /// road does not say.
-    fn at(&self, speed_mps: f64, f_hz: f64) -> Option<(f64, Components)> {
+    /// The reported S_u(f) at speed V (m/s), with the factored spectral matrix written into `c`
+    /// (reused across points: a one-line road writes one weight, not the whole table); `None`
+    /// where the road does not say.
+    fn at(&self, speed_mps: f64, f_hz: f64, c: &mut Components) -> Option<f64> {
         let n = f_hz / speed_mps;
         let lines = self.line_y.len();
-        let mut c = Components {
-            count: 1,
-            weight: [0.0; MAX_LINES],
-            coef: [[None; MAX_LINES]; MAX_LINES],
-        };
+        c.count = 1;
         match self.kind {
             InputKind::None => None,
             InputKind::Model { gd_n0_m3, waviness } => {
                 let su = gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps;
                 if lines == 1 {
                     c.weight[0] = su;
-                    return Some((su, c));
+                    return Some(su);
                 }
                 let nu = 0.5 * waviness;
                 let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
@@ -235,13 +232,13 @@ impl<'a> RoadInput<'a> {
                         *cell = Complex64::from(su * coherence::isotropic(nu, 2.0 * PI * n * b));
                     }
                 }
-                ldl(&s, lines, &mut c);
-                Some((su, c))
+                ldl(&s, lines, c);
+                Some(su)
             }
             InputKind::Measured(psd, bins) => {
                 let su = bins.and_then(|b| interpolate_within(psd, b, n).map(|g| g / speed_mps))?;
                 c.weight[0] = su;
-                Some((su, c))
+                Some(su)
             }
             InputKind::Pair(t, bins) => {
                 let (gl, gr, coh) = t.at(bins?, n)?;
@@ -255,8 +252,8 @@ impl<'a> RoadInput<'a> {
                     s[1][0] = cross.conj();
                     s
                 };
-                ldl(&s, 2, &mut c);
-                Some((0.5 * (gl + gr), c))
+                ldl(&s, 2, c);
+                Some(0.5 * (gl + gr))
             }
         }
     }
@@ -372,6 +369,11 @@ pub fn speed_figures(
     let mut inputs: Vec<Option<Complex64>> = vec![None; wheels];
     let mut r = vec![Complex64::ZERO; n];
     let mut in_phase = vec![Complex64::ZERO; n];
+    let mut comps = Components {
+        count: 1,
+        weight: [0.0; MAX_LINES],
+        coef: [[None; MAX_LINES]; MAX_LINES],
+    };
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
@@ -404,7 +406,7 @@ pub fn speed_figures(
                 out.fill(Complex64::ZERO);
             }
         };
-        let road_here = road.at(speed_mps, f_hz);
+        let road_here = road.at(speed_mps, f_hz, &mut comps);
         let single_line = road.line_y.len() == 1;
         // The in-phase unit input: the inertance, and the one road component of a one-line road.
         if spectra || single_line {
@@ -423,7 +425,7 @@ pub fn speed_figures(
             combine(&inputs, &mut r);
             r[2] * -w2
         });
-        let Some((su, comps)) = road_here else {
+        let Some(su) = road_here else {
             if spectra {
                 each(&PointResponse {
                     vertical_inertance: iz,
