@@ -333,10 +333,11 @@ pub fn speed_sweep(report: &Report) -> Result<String, InvalidInput> {
     let rolls = rows
         .iter()
         .any(|r| r.roll_acceleration_rms_rad_s2.is_some());
-    let wheels: Vec<String> = match &report.responses_wheels() {
-        Some(names) if rolls => names.clone(),
-        _ => Vec::new(),
-    };
+    let wheels: Vec<String> = rows
+        .iter()
+        .find_map(|r| r.wheels.as_ref())
+        .map(|w| w.0.iter().map(|(name, _)| name.clone()).collect())
+        .unwrap_or_default();
     if rolls {
         columns.push("roll_acceleration_rms_rad_s2".into());
         for w in &wheels {

@@ -342,20 +342,6 @@ pub fn analyze(
     })
 }
 
-impl Report {
-    /// The vehicle's wheel names (`front`, `rear`, or `axle_1_left`, ...), from its modes' shapes
-    /// less the body DOFs: `None` when the report has no mode.
-    pub fn responses_wheels(&self) -> Option<Vec<String>> {
-        let shape = &self.modes.first()?.shape.0;
-        let body = if shape.iter().any(|(n, _)| n == "roll") {
-            3
-        } else {
-            2
-        };
-        Some(shape[body..].iter().map(|(n, _)| n.clone()).collect())
-    }
-}
-
 /// The PSD of one track, or the mean of the tracks' PSDs (each wheel path is a sample of the same
 /// road; the PSD of their mean would halve the power of independent tracks).
 fn tracks_psd(tracks: &[Vec<f64>], dx: f64, opts: &PsdOptions) -> Result<RoadPsd, InvalidInput> {
