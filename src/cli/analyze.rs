@@ -126,6 +126,14 @@ pub struct AnalyzeArgs {
     /// Seat point of the comfort figures ahead of the CG (m; negative is behind).
     #[arg(long, allow_hyphen_values = true)]
     pub seat_x_m: Option<f64>,
+    /// Drive the vehicle along the profile at every listed speed: responses[].time_domain
+    /// (ISO 2631-1 time-domain figures, peaks, tyre force and contact loss).
+    #[arg(long)]
+    pub time_domain: bool,
+    /// With the time domain, a series one point every this many metres of travel (turns the
+    /// time domain on).
+    #[arg(long)]
+    pub time_step_m: Option<f64>,
     /// Seat point of the comfort figures left of the CG (m; negative is right).
     #[arg(long, allow_hyphen_values = true)]
     pub seat_y_m: Option<f64>,
@@ -423,6 +431,8 @@ fn query_of(args: &AnalyzeArgs) -> Result<UploadQuery, InvalidInput> {
         speeds: args.speeds.clone(),
         seat_x_m: args.seat_x_m,
         seat_y_m: args.seat_y_m,
+        time_domain: args.time_domain.then_some(true),
+        time_step_m: args.time_step_m,
         iri_segment_m: args.iri_segment_m,
         iri_continuous_m: args.iri_continuous_m,
         roughness_base_m: args.roughness_base_m,

@@ -4,7 +4,7 @@ use super::iri::IriInput;
 use super::json::object_only;
 use super::profile::ProfileInput;
 use super::schema::optional_speeds_schema;
-use super::sweep::{resolve_speeds, ComfortInput, SpeedRangeInput};
+use super::sweep::{resolve_speeds, ComfortInput, SpeedRangeInput, TimeDomainInput};
 use super::vehicle::VehicleSpec;
 use crate::spectral::iri::{ConditionScheme, IriUnits};
 use crate::spectral::psd::PsdOptions;
@@ -83,6 +83,8 @@ pub struct AnalysisSettings {
     pub comfort: Option<ComfortInput>,
     /// A range of speeds for the compact `speed_sweep` table; not with `speeds_kmh`.
     pub speeds: Option<SpeedRangeInput>,
+    /// The vehicle driven along the profile at every listed speed: `responses[].time_domain`.
+    pub time_domain: Option<TimeDomainInput>,
 }
 
 impl AnalysisSettings {
@@ -126,6 +128,7 @@ impl AnalysisSettings {
             frequency,
             comfort: ComfortInput::resolve(self.comfort.as_ref())?,
             speed_sweep,
+            time_domain: self.time_domain.map(|t| t.resolve()).transpose()?,
             two_threads: true,
         };
         Ok((vehicle, options))
@@ -157,6 +160,7 @@ impl AnalysisSettings {
             iri_units: once("iri_units", body.iri_units, query.iri_units)?,
             comfort: once("comfort", body.comfort, query.comfort)?,
             speeds: once("speeds", body.speeds, query.speeds)?,
+            time_domain: once("time_domain", body.time_domain, query.time_domain)?,
         })
     }
 }
@@ -189,6 +193,7 @@ pub struct AnalysisRequest {
     pub iri_units: Option<IriUnits>,
     pub comfort: Option<ComfortInput>,
     pub speeds: Option<SpeedRangeInput>,
+    pub time_domain: Option<TimeDomainInput>,
 }
 
 impl AnalysisRequest {
@@ -202,6 +207,7 @@ impl AnalysisRequest {
             iri_units: self.iri_units,
             comfort: self.comfort,
             speeds: self.speeds,
+            time_domain: self.time_domain,
         };
         (self.profile, settings)
     }

@@ -4,7 +4,7 @@
 use super::iri::{ConditionInput, ContinuousInput, IriInput, RoughnessInput};
 use super::options::{AnalysisSettings, FrequencyInput, SegmentInput};
 use super::schema::preset_name_schema;
-use super::sweep::{ComfortInput, SpeedRangeInput};
+use super::sweep::{ComfortInput, SpeedRangeInput, TimeDomainInput};
 use super::vehicle::VehicleSpec;
 use crate::formats::upload::UploadOptions;
 use crate::formats::{
@@ -123,6 +123,14 @@ pub struct UploadQuery {
     /// A range of speeds `from:to:step` (km/h), e.g. `20:120:5`, for the `speed_sweep` table: at
     /// most 500 speeds, each from 1 to 500; not with `speeds_kmh`.
     pub speeds: Option<String>,
+    /// `true` drives the vehicle along the profile at every listed speed
+    /// (`responses[].time_domain`: ISO 2631-1 time-domain figures, peaks, tyre force and contact
+    /// loss); the JSON `"time_domain": {}`.
+    pub time_domain: Option<bool>,
+    /// With `time_domain`, a series one point every this many metres of travel (the JSON
+    /// `time_domain.step_m`); turns the time domain on by itself.
+    #[param(exclusive_minimum = 0.0, maximum = 1e6)]
+    pub time_step_m: Option<f64>,
 }
 
 impl UploadQuery {
@@ -277,7 +285,24 @@ impl UploadQuery {
                 .as_deref()
                 .map(SpeedRangeInput::parse)
                 .transpose()?,
+            time_domain: self.time_domain_input()?,
         })
+    }
+
+    /// The `time_domain` object of `time_domain` and `time_step_m`.
+    ///
+    /// # Errors
+    /// `time_step_m` beside `time_domain=false`.
+    fn time_domain_input(&self) -> Result<Option<TimeDomainInput>, InvalidInput> {
+        match (self.time_domain, self.time_step_m) {
+            (Some(false), Some(step)) => Err(InvalidInput::new(
+                "time_step_m",
+                step,
+                "asks for the time domain's series, which time_domain=false turns off",
+            )),
+            (Some(false), None) | (None, None) => Ok(None),
+            (_, step_m) => Ok(Some(TimeDomainInput { step_m })),
+        }
     }
 
     /// The `iri` object these parameters make, as its JSON would be: `roughness_base_m` is the

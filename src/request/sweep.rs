@@ -7,6 +7,7 @@ use super::json::object_only;
 use crate::spectral::comfort::{Comfort, MAX_SEAT_X_M};
 use crate::spectral::response::{Speeds, MAX_SPEED_KMH, MIN_SPEED_KMH};
 use crate::spectral::sweep::{SpeedRange, MAX_SWEEP_SPEEDS};
+use crate::spectral::time::TimeDomainOptions;
 use crate::spectral::InvalidInput;
 use serde::Deserialize;
 use utoipa::ToSchema;
@@ -25,6 +26,31 @@ pub struct ComfortInput {
     #[schema(minimum = -100.0, maximum = 100.0)]
     pub seat_y_m: Option<f64>,
 }
+
+/// The vehicle driven along the profile at every listed speed (SPEC §1.15): `{}` for the
+/// figures, `{"step_m": 1}` also for the series.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields, remote = "Self")]
+#[schema(as = TimeDomainOptions)]
+pub struct TimeDomainInput {
+    /// The series, one point every this many metres of the front axle's travel (rounded to a
+    /// whole number of simulated samples, at least one): above 0, at most 1e6, and at most
+    /// 100000 points over the profile. No series when absent.
+    #[schema(exclusive_minimum = 0.0, maximum = 1e6)]
+    pub step_m: Option<f64>,
+}
+
+impl TimeDomainInput {
+    /// The options, checked by the core.
+    ///
+    /// # Errors
+    /// As [`TimeDomainOptions::new`].
+    pub fn resolve(&self) -> Result<TimeDomainOptions, InvalidInput> {
+        TimeDomainOptions::new(self.step_m)
+    }
+}
+
+object_only!(TimeDomainInput);
 
 impl ComfortInput {
     /// The seat, checked by the core.

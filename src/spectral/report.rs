@@ -12,6 +12,7 @@ use super::psd::{self, PsdOptions, RoadPsd};
 use super::response::{self, FrequencyGrid, Road, SpeedResponse, Speeds, TwoTracks};
 use super::ride::FrequencyModel;
 use super::sweep::{self, SpeedRange, SweepRow};
+use super::time::drive::{self, TimeDomainOptions, TimeRoad};
 use super::vehicle::{modes, Mode, Model, Parameters};
 use super::InvalidInput;
 use serde::Serialize;
@@ -42,6 +43,8 @@ pub struct AnalysisOptions {
     pub speed_sweep: Option<SpeedRange>,
     /// The condition categories of the segment IRIs (default the FHWA's, 23 CFR 490.313(b)(1)).
     pub condition: ConditionScheme,
+    /// The vehicle driven along the profile at every listed speed (SPEC §1.15), when asked.
+    pub time_domain: Option<TimeDomainOptions>,
     /// The PSD on a thread of its own beside the IRIs (the default: one report's latency). A
     /// caller that already runs a report on every core (the batch, one input per `--jobs`
     /// worker) sets `false`, so that a report takes one core and N jobs take N.
@@ -62,6 +65,7 @@ impl Default for AnalysisOptions {
             comfort: Comfort::default(),
             speed_sweep: None,
             condition: ConditionScheme::default(),
+            time_domain: None,
             two_threads: true,
         }
     }
@@ -203,6 +207,10 @@ pub fn analyze(
     let samples = profile.samples();
     psd::segment_samples(samples, dx, &options.psd)?;
     let plan = IriPlan::new(profile, &options.iri_options())?;
+    let listed = options.speeds.as_ref().map_or(&[][..], Speeds::kmh);
+    if let Some(t) = &options.time_domain {
+        drive::check(samples, dx, listed, t)?;
+    }
 
     let mut warnings = Vec::new();
     if profile.resampled() {
@@ -286,8 +294,17 @@ pub fn analyze(
         Some(t) => Road::TwoTracks(t),
         None => Road::Measured(&road_psd),
     };
-    let listed = options.speeds.as_ref().map_or(&[][..], Speeds::kmh);
-    let responses = response::responses_on(&model, listed, &road, &options.comfort);
+    let mut responses = response::responses_on(&model, listed, &road, &options.comfort);
+    if let Some(t) = &options.time_domain {
+        time_domain(
+            &mut responses,
+            model.system(),
+            profile,
+            options,
+            t,
+            &mut warnings,
+        )?;
+    }
     let speed_sweep = options
         .speed_sweep
         .as_ref()
@@ -340,6 +357,64 @@ pub fn analyze(
         speed_sweep,
         warnings,
     })
+}
+
+/// Each listed speed's `time_domain`: the runs on two threads when `options.two_threads` (they
+/// share nothing but the profile and the vehicle), and one warning for the speeds whose rate
+/// leaves the 100 Hz band limit out.
+fn time_domain(
+    responses: &mut [SpeedResponse],
+    system: &super::vehicle::System,
+    profile: &Profile,
+    options: &AnalysisOptions,
+    t: &TimeDomainOptions,
+    warnings: &mut Vec<String>,
+) -> Result<(), InvalidInput> {
+    let road = TimeRoad {
+        tracks: profile.tracks(),
+        dx_m: profile.spacing_m(),
+        start_m: profile.start_m(),
+    };
+    let seat = options.comfort.seat();
+    let run = |r: &mut SpeedResponse| -> Result<Option<String>, InvalidInput> {
+        let (td, warning) = drive::drive(system, road, r.speed_kmh, seat, t)?;
+        r.time_domain = Some(td);
+        Ok(warning.map(|_| format!("{} km/h", r.speed_kmh)))
+    };
+    let results: Vec<Result<Option<String>, InvalidInput>> =
+        if options.two_threads && responses.len() > 1 {
+            let (a, b) = responses.split_at_mut(responses.len().div_ceil(2));
+            std::thread::scope(|scope| {
+                let other = scope.spawn(|| b.iter_mut().map(run).collect::<Vec<_>>());
+                let mut first: Vec<_> = a.iter_mut().map(run).collect();
+                first.extend(other.join().expect("a time-domain run does not panic"));
+                first
+            })
+        } else {
+            responses.iter_mut().map(run).collect()
+        };
+    let mut low = Vec::new();
+    for r in results {
+        if let Some(speed) = r? {
+            low.push(speed);
+        }
+    }
+    if !low.is_empty() {
+        warnings.push(format!(
+            "the time domain at {} is sampled at 200 Hz or less: the 100 Hz band-limiting \
+             low-pass of the weightings cannot be held below the Nyquist frequency and was left \
+             out (it is within 3 dB of 1 below the Nyquist frequency)",
+            low.join(", ")
+        ));
+    }
+    if profile.tracks().len() >= 2 && !system.roll {
+        warnings.push(
+            "the time domain drives the half-car on the first track (its spectral figures use \
+             the mean of the tracks' PSDs)"
+                .to_string(),
+        );
+    }
+    Ok(())
 }
 
 /// The PSD of one track, or the mean of the tracks' PSDs (each wheel path is a sample of the same

@@ -134,6 +134,10 @@ pub struct SpeedResponse {
     pub tyre_load: Option<TyreLoad>,
     /// RMS suspension travel per wheel (m); `null` where the RMS values are.
     pub suspension_travel_rms_m: Option<SuspensionTravel>,
+    /// The vehicle driven along the profile at this speed (ISO 2631-1 time-domain figures, peaks,
+    /// tyre force and contact loss), when the analysis asks for `time_domain`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_domain: Option<crate::spectral::time::TimeDomain>,
 }
 
 /// The receptance of every DOF of `system` at `omega` (rad/s) for the wheel inputs `u` (one per
@@ -297,6 +301,7 @@ fn response_on(
         comfort,
         tyre_load,
         suspension_travel_rms_m,
+        time_domain: None,
     }
 }
 

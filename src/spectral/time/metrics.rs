@@ -101,46 +101,126 @@ pub fn running_rms_exponential(a: &[f64], dt: f64, tau: f64) -> Vec<f64> {
         .collect()
 }
 
-/// The ISO 2631-1 figures of the weighted record `a_w` sampled every `dt` s.
+/// The ISO 2631-1 figures of the weighted record `a_w` sampled every `dt` s, over T = n dt.
 pub fn figures(a_w: &[f64], dt: f64) -> Figures {
-    let tau = RUNNING_RMS_TAU_S;
-    let duration_s = a_w.len() as f64 * dt;
-    let weighted_rms = rms(a_w);
-    let max = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
-    let mtvv_linear = max(running_rms_linear(a_w, dt, tau));
-    let mtvv_exponential = max(running_rms_exponential(a_w, dt, tau));
-    let vdv = (a_w.iter().map(|v| (v * v) * (v * v)).sum::<f64>() * dt).powf(0.25);
-    let peak = a_w.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
-    let (crest_factor, ratios) = if weighted_rms > 0.0 {
-        (
-            Some(peak / weighted_rms),
-            Ratios {
-                mtvv: Some(mtvv_linear / weighted_rms),
-                vdv: Some(vdv / (weighted_rms * duration_s.powf(0.25))),
-            },
-        )
-    } else {
-        (
-            None,
-            Ratios {
-                mtvv: None,
-                vdv: None,
-            },
-        )
-    };
-    let within = |x: Option<f64>, limit: f64| x.is_none_or(|x| x <= limit);
-    let basic_method_sufficient = within(crest_factor, CREST_FACTOR_LIMIT)
-        && within(ratios.mtvv, MTVV_RATIO_LIMIT)
-        && within(ratios.vdv, VDV_RATIO_LIMIT);
-    Figures {
-        duration_s,
-        weighted_rms,
-        mtvv_linear,
-        mtvv_exponential,
-        vdv,
-        peak,
-        crest_factor,
-        ratios,
-        basic_method_sufficient,
+    let mut acc = Accumulator::new(dt);
+    a_w.iter().for_each(|&v| acc.push(v));
+    acc.finish(a_w.len() as f64 * dt)
+}
+
+/// The figures of a weighted record fed one sample at a time (a simulation's, which is never held
+/// whole): the sums of a_w^2 and a_w^4, the peak, both running mean squares and their maxima, in
+/// memory of one running-RMS window (round(tau / dt) samples).
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    dt: f64,
+    count: usize,
+    sum_sq: f64,
+    sum_4: f64,
+    peak: f64,
+    /// The last round(tau/dt) squares (zeros before the start), `next` the oldest.
+    window: Vec<f64>,
+    next: usize,
+    window_sum: f64,
+    mtvv_linear_sq: f64,
+    decay: f64,
+    gain: f64,
+    exponential: f64,
+    mtvv_exponential_sq: f64,
+}
+
+impl Accumulator {
+    /// For a record sampled every `dt` s, tau = [`RUNNING_RMS_TAU_S`].
+    pub fn new(dt: f64) -> Self {
+        let tau = RUNNING_RMS_TAU_S;
+        let n = ((tau / dt).round() as usize).max(1);
+        Self {
+            dt,
+            count: 0,
+            sum_sq: 0.0,
+            sum_4: 0.0,
+            peak: 0.0,
+            window: vec![0.0; n],
+            next: 0,
+            window_sum: 0.0,
+            mtvv_linear_sq: 0.0,
+            decay: (-dt / tau).exp(),
+            gain: -(-dt / tau).exp_m1(),
+            exponential: 0.0,
+            mtvv_exponential_sq: 0.0,
+        }
+    }
+
+    /// The next sample.
+    #[inline]
+    pub fn push(&mut self, v: f64) {
+        let sq = v * v;
+        self.count += 1;
+        self.sum_sq += sq;
+        self.sum_4 += sq * sq;
+        self.peak = self.peak.max(v.abs());
+        let n = self.window.len();
+        self.window_sum += sq - self.window[self.next];
+        self.window[self.next] = sq;
+        self.next += 1;
+        if self.next == n {
+            self.next = 0;
+            // Summed afresh once per window, so that rounding does not accumulate over a long
+            // record.
+            self.window_sum = self.window.iter().sum();
+        }
+        self.mtvv_linear_sq = self.mtvv_linear_sq.max(self.window_sum.max(0.0) / n as f64);
+        self.exponential = self.decay * self.exponential + self.gain * sq;
+        self.mtvv_exponential_sq = self.mtvv_exponential_sq.max(self.exponential);
+    }
+
+    /// The samples pushed.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// The figures of the samples pushed, over a run of `duration_s` (T of the VDV ratio).
+    pub fn finish(&self, duration_s: f64) -> Figures {
+        let weighted_rms = if self.count == 0 {
+            0.0
+        } else {
+            (self.sum_sq / self.count as f64).sqrt()
+        };
+        let mtvv_linear = self.mtvv_linear_sq.sqrt();
+        let mtvv_exponential = self.mtvv_exponential_sq.sqrt();
+        let vdv = (self.sum_4 * self.dt).powf(0.25);
+        let peak = self.peak;
+        let (crest_factor, ratios) = if weighted_rms > 0.0 {
+            (
+                Some(peak / weighted_rms),
+                Ratios {
+                    mtvv: Some(mtvv_linear / weighted_rms),
+                    vdv: Some(vdv / (weighted_rms * duration_s.powf(0.25))),
+                },
+            )
+        } else {
+            (
+                None,
+                Ratios {
+                    mtvv: None,
+                    vdv: None,
+                },
+            )
+        };
+        let within = |x: Option<f64>, limit: f64| x.is_none_or(|x| x <= limit);
+        let basic_method_sufficient = within(crest_factor, CREST_FACTOR_LIMIT)
+            && within(ratios.mtvv, MTVV_RATIO_LIMIT)
+            && within(ratios.vdv, VDV_RATIO_LIMIT);
+        Figures {
+            duration_s,
+            weighted_rms,
+            mtvv_linear,
+            mtvv_exponential,
+            vdv,
+            peak,
+            crest_factor,
+            ratios,
+            basic_method_sufficient,
+        }
     }
 }

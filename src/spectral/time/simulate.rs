@@ -26,7 +26,7 @@
 //! k_t (u - z_u) + c_t (u' - z_u').
 
 use crate::spectral::InvalidInput;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// Most degrees of freedom of a model (a 5-axle vehicle with roll has 13).
 pub const MAX_DOFS: usize = 16;
@@ -292,11 +292,12 @@ impl Discrete {
         self.dt_s
     }
 
-    /// The output's row over (q, q', u, u') (lengths n, n, wheels, wheels).
+    /// The output's row over the sample vector (q, q', u, u') (lengths n, n, wheels, wheels)
+    /// that [`Discrete::run`] hands on: the output at a sample is the row's dot product with it.
     ///
     /// # Errors
-    /// `outputs[i]` for a DOF or a wheel out of range (the caller's index in `what`).
-    fn row(&self, output: Output, what: &str) -> Result<Vec<f64>, InvalidInput> {
+    /// `what` for a DOF or a wheel out of range.
+    pub fn row(&self, output: Output, what: &str) -> Result<Vec<f64>, InvalidInput> {
         let (n, nw) = (self.n, self.wheels);
         let mut row = vec![0.0; 2 * n + 2 * nw];
         match output {
@@ -353,7 +354,7 @@ impl Discrete {
         inputs: &[Vec<f64>],
         outputs: &[Output],
     ) -> Result<Vec<Vec<f64>>, InvalidInput> {
-        let (n, nw) = (self.n, self.wheels);
+        let nw = self.wheels;
         if inputs.len() != nw {
             return Err(InvalidInput::new(
                 "inputs",
@@ -375,36 +376,57 @@ impl Discrete {
             .map(|(i, &o)| self.row(o, &format!("outputs[{i}]")))
             .collect::<Result<Vec<_>, _>>()?;
         let mut out = vec![Vec::with_capacity(len); outputs.len()];
-        let ns = 2 * n;
-        let mut x = DVector::<f64>::zeros(ns);
-        let mut u = vec![0.0; nw];
-        let mut du = vec![0.0; nw];
-        let mut stepper = Stepper::new(self);
-        for k in 0..len {
-            for (w, series) in inputs.iter().enumerate() {
-                let now = series[k];
-                du[w] = if k == 0 {
-                    0.0
-                } else {
-                    (now - series[k - 1]) / self.dt_s
-                };
-                u[w] = now;
-            }
-            for (series, row) in out.iter_mut().zip(&rows) {
-                let dot = |r: &[f64], v: &[f64]| r.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
-                let y = dot(&row[..ns], x.as_slice())
-                    + dot(&row[ns..ns + nw], &u)
-                    + dot(&row[ns + nw..], &du);
-                series.push(y);
-            }
-            if k + 1 < len {
-                for (slot, series) in stepper.next_input.iter_mut().zip(inputs) {
-                    *slot = series[k + 1];
+        self.run(
+            len,
+            |k, u| {
+                for (slot, series) in u.iter_mut().zip(inputs) {
+                    *slot = series[k];
                 }
-                stepper.step(x.as_mut_slice(), &u);
+            },
+            |_, v| {
+                for (series, row) in out.iter_mut().zip(&rows) {
+                    series.push(dot(row, v));
+                }
+            },
+        );
+        Ok(out)
+    }
+
+    /// Drive the model from rest over `len` samples, `input(k, u)` writing each wheel's elevation
+    /// at sample k into `u` (m, relative to the static position: zero at k = 0 for a start in
+    /// equilibrium), and hand `sink(k, v)` the sample vector v = (q, q', u, u') at every sample,
+    /// u' the slope of the step that ends there (zero at the first): an output is the dot product
+    /// of its [`Discrete::row`] with v. Nothing is held but one step's vectors.
+    pub fn run(
+        &self,
+        len: usize,
+        mut input: impl FnMut(usize, &mut [f64]),
+        mut sink: impl FnMut(usize, &[f64]),
+    ) {
+        let (ns, nw) = (2 * self.n, self.wheels);
+        let mut stepper = Stepper::new(self);
+        // v = [x; u_k; u'_k], the step's scratch [x; u_k; u_{k+1}].
+        let mut v = vec![0.0; ns + 2 * nw];
+        if len == 0 {
+            return;
+        }
+        input(0, &mut v[ns..ns + nw]);
+        for k in 0..len {
+            sink(k, &v);
+            if k + 1 == len {
+                break;
+            }
+            input(k + 1, &mut stepper.next_input);
+            {
+                let (x, rest) = v.split_at_mut(ns);
+                let (u, du) = rest.split_at_mut(nw);
+                stepper.step(x, u);
+                for ((u, du), next) in u.iter_mut().zip(du.iter_mut()).zip(&stepper.next_input) {
+                    *du = (next - *u) / self.dt_s;
+                    *u = *next;
+                }
             }
         }
-        Ok(out)
     }
 
     /// The states alone: x_k for k = 0..len (row k holds [q; q']), from rest; the bench's loop.
@@ -431,6 +453,12 @@ impl Discrete {
         }
         out
     }
+}
+
+/// The dot product of a row with a sample vector.
+#[inline]
+pub fn dot(row: &[f64], v: &[f64]) -> f64 {
+    row.iter().zip(v).map(|(a, b)| a * b).sum()
 }
 
 /// One step x <- Phi x + Gk u_k + Gn u_{k+1}, on dense row-major copies of the matrices (a tight

@@ -325,16 +325,18 @@ impl Filter {
     /// The weighted record of `x`, filtered from rest (the filter's state is left as the last
     /// sample left it, so a record may be filtered in pieces).
     pub fn apply(&mut self, x: &[f64]) -> Vec<f64> {
-        let k = self.weighting.gain;
-        x.iter()
-            .map(|&v| {
-                let mut y = v;
-                for s in &mut self.sections {
-                    y = s.step(y);
-                }
-                k * y
-            })
-            .collect()
+        x.iter().map(|&v| self.step(v)).collect()
+    }
+
+    /// The weighted value of the next sample `x` (a record filtered one sample at a time, as a
+    /// simulation produces it).
+    #[inline]
+    pub fn step(&mut self, x: f64) -> f64 {
+        let mut y = x;
+        for s in &mut self.sections {
+            y = s.step(y);
+        }
+        self.weighting.gain * y
     }
 }
 
