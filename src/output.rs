@@ -6,12 +6,15 @@
 //! analysis settings (not in a JSON body, not in a multipart `options` part) and are read from the
 //! query string beside [`UploadQuery`](crate::request::UploadQuery).
 //!
-//! Two report fields are computed only when asked (the continuous IRI and the speed sweep). A
+//! Three report fields are computed only when asked (the continuous IRI, the speed sweep and the
+//! time domain's series). A
 //! table, a chart or a section of one, asked for by name, turns it on with its defaults
 //! ([`Needs::imply`]), as if the request had asked for it; only a speed sweep beside a list of
 //! speeds is refused, naming the option to set, before any work.
 
-use crate::request::{AnalysisSettings, ContinuousInput, IriInput, SpeedRangeInput};
+use crate::request::{
+    AnalysisSettings, ContinuousInput, IriInput, SpeedRangeInput, TimeDomainInput,
+};
 use crate::spectral::route::{check_geo_step, Route, DEFAULT_GEO_STEP_M};
 use crate::spectral::{AnalysisOptions, InvalidInput};
 use crate::summary::Include;
@@ -26,7 +29,13 @@ pub enum Needs {
     ContinuousIri,
     /// `speed_sweep`: asked by a range of speeds, `speeds` (query or JSON).
     SpeedSweep,
+    /// `responses[].time_domain.series`: asked by `time_step_m` (query) or
+    /// `time_domain.step_m` (JSON).
+    TimeSeries,
 }
+
+/// The series step (m) a table or a chart of the time domain turns on when the request gives none.
+pub const DEFAULT_TIME_STEP_M: f64 = 1.0;
 
 impl Needs {
     /// Whether `options` ask for it.
@@ -34,6 +43,7 @@ impl Needs {
         match self {
             Needs::ContinuousIri => options.iri_continuous.is_some(),
             Needs::SpeedSweep => options.speed_sweep.is_some(),
+            Needs::TimeSeries => options.time_domain.is_some_and(|t| t.step_m().is_some()),
         }
     }
 
@@ -46,7 +56,9 @@ impl Needs {
     ///   the one the rough areas beside it come from;
     /// * a speed sweep: [`SpeedRangeInput::DEFAULT`], 20 to 120 km/h by 5, unless the settings
     ///   list speeds (`speeds_kmh`), which a range would replace: that request is left as it is,
-    ///   and [`Needs::require`] refuses it.
+    ///   and [`Needs::require`] refuses it;
+    /// * the time domain's series: `"time_domain": {"step_m": 1}`, keeping the request's step
+    ///   when it gives one (one point every [`DEFAULT_TIME_STEP_M`] of travel).
     pub fn imply(self, mut settings: AnalysisSettings) -> AnalysisSettings {
         match self {
             Needs::ContinuousIri => {
@@ -62,6 +74,12 @@ impl Needs {
                 if settings.speeds.is_none() && settings.speeds_kmh.is_none() {
                     settings.speeds = Some(SpeedRangeInput::DEFAULT);
                 }
+            }
+            Needs::TimeSeries => {
+                let t = settings
+                    .time_domain
+                    .get_or_insert_with(TimeDomainInput::default);
+                t.step_m.get_or_insert(DEFAULT_TIME_STEP_M);
             }
         }
         settings
@@ -80,6 +98,11 @@ impl Needs {
                  speeds_kmh for the default range (20 to 120 km/h by 5), or set \
                  speeds=from:to:step (e.g. speeds=20:120:5) in the query, or \"speeds\": \
                  {\"from_kmh\": 20, \"to_kmh\": 120, \"step_kmh\": 5} in a JSON body"
+            }
+            Needs::TimeSeries => {
+                "the time domain's series, which is computed only when asked: set time_step_m \
+                 (the step in m, e.g. time_step_m=1) in the query, or \"time_domain\": \
+                 {\"step_m\": 1} in a JSON body"
             }
         }
     }

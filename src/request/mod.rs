@@ -41,7 +41,7 @@ pub use options::{AnalysisRequest, AnalysisSettings, FrequencyInput, SegmentInpu
 pub use profile::ProfileInput;
 pub use query::{split_query, QueryOptions, UploadQuery};
 pub use road::{ModesRequest, ResponseInputs, ResponseRequest, RoadSpec};
-pub use sweep::{ComfortInput, SpeedRangeInput};
+pub use sweep::{ComfortInput, SpeedRangeInput, TimeDomainInput};
 pub use vehicle::{AxleParameters, VehicleParameters, VehicleSpec};
 
 use crate::formats::upload::{ReadError, UploadReader};
