@@ -7,10 +7,9 @@
 //! query string beside [`UploadQuery`](crate::request::UploadQuery).
 //!
 //! Three report fields are computed only when asked (the continuous IRI, the speed sweep and the
-//! time domain's series). A
-//! table, a chart or a section of one, asked for by name, turns it on with its defaults
-//! ([`Needs::imply`]), as if the request had asked for it; only a speed sweep beside a list of
-//! speeds is refused, naming the option to set, before any work.
+//! time domain's series). A table, a chart or a section of one, asked for by name, turns it on
+//! with its defaults ([`Needs::imply`]), as if the request had asked for it; only a speed sweep
+//! beside a list of speeds is refused, naming the option to set, before any work.
 
 use crate::request::{
     AnalysisSettings, ContinuousInput, IriInput, SpeedRangeInput, TimeDomainInput,
