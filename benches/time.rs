@@ -6,6 +6,9 @@
 //!   samples; the target is 30 M samples/s per core.
 //! * `time/halfcar_simulate/2000000` — the same with four output series (body heave and pitch
 //!   accelerations, both tyre forces).
+//! * `time/halfcar_drive/2000000` — what an analysis's `time_domain` runs at one speed: the same
+//!   drive with the seat weighted by Wk and the pitch by We (filters, ISO 2631-1 figures and
+//!   peaks, sample by sample) and both wheels' total force and contact-loss intervals.
 //! * `time/wk_figures/2000000` — a 2 M-sample record at 1 kHz weighted by Wk, with its ISO 2631-1
 //!   figures (a_w, both MTVV, VDV, crest factor).
 //!
@@ -13,7 +16,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use ridespec::spectral::halfcar;
+use ridespec::spectral::ride::Seat;
 use ridespec::spectral::synthetic::iso_profile;
+use ridespec::spectral::time::drive::{drive, TimeDomainOptions, TimeRoad};
 use ridespec::spectral::time::simulate::{wheel_inputs, LinearModel, Output};
 use ridespec::spectral::time::{figures, Filter, WeightingName};
 use std::hint::black_box;
@@ -22,14 +27,17 @@ use std::time::Duration;
 const SAMPLES: usize = 2_000_000;
 const DX: f64 = 0.25;
 
-fn half_car() -> LinearModel {
+fn half_car_system() -> ridespec::spectral::vehicle::System {
     let mut v = halfcar::barbosa_2011();
     v.front.tyre_damping_n_s_m = 250.0;
     v.rear.tyre_damping_n_s_m = 250.0;
-    let system = halfcar::HalfCar::new(v, "vehicle")
+    halfcar::HalfCar::new(v, "vehicle")
         .expect("the default preset")
-        .system();
-    LinearModel::of(&system).expect("a valid model")
+        .system()
+}
+
+fn half_car() -> LinearModel {
+    LinearModel::of(&half_car_system()).expect("a valid model")
 }
 
 fn bench_time(c: &mut Criterion) {
@@ -54,6 +62,28 @@ fn bench_time(c: &mut Criterion) {
     ];
     g.bench_function("halfcar_simulate/2000000", |b| {
         b.iter(|| black_box(d.simulate(black_box(&inputs), &outputs).expect("runs")))
+    });
+    let system = half_car_system();
+    let tracks = vec![road.clone()];
+    let at = TimeRoad {
+        tracks: &tracks,
+        dx_m: DX,
+        start_m: 0.0,
+    };
+    // 72 km/h on 0.25 m: 80 samples a second, one step per sample.
+    g.bench_function("halfcar_drive/2000000", |b| {
+        b.iter(|| {
+            black_box(
+                drive(
+                    &system,
+                    at,
+                    72.0,
+                    Seat::default(),
+                    &TimeDomainOptions::default(),
+                )
+                .expect("runs"),
+            )
+        })
     });
     let record: Vec<f64> = road.iter().map(|z| z * 1e3).collect();
     g.bench_function("wk_figures/2000000", |b| {

@@ -14,6 +14,10 @@ use utoipa::ToSchema;
 /// default 3 speeds and 3.8 KB at 16 (one track), and its warnings are cut to fit.
 pub const SUMMARY_MAX_BYTES: usize = 4096;
 
+/// The size the summary of a report with the time domain stays under (bytes of JSON): its five
+/// time-domain columns add about 1.2 KB at 16 speeds.
+pub const SUMMARY_TIME_DOMAIN_MAX_BYTES: usize = 6144;
+
 /// The ISO 8608 figures without the bands the fit used.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct IsoSummary<'a> {
@@ -68,6 +72,50 @@ pub struct SpeedColumns {
     pub dlc_front: Vec<Option<f64>>,
     /// `tyre_load.rear.dlc` (on axles the last axle's larger).
     pub dlc_rear: Vec<Option<f64>>,
+    /// The time domain's figures, when the analysis asked for it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_domain: Option<TimeColumns>,
+}
+
+/// The time domain's figures per listed speed (`responses[].time_domain`), as columns.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct TimeColumns {
+    /// `seat.mtvv_m_s2` (ISO 2631-1 6.3.2).
+    pub seat_mtvv_m_s2: Vec<f64>,
+    /// `seat.vdv_m_s1_75`.
+    pub seat_vdv_m_s1_75: Vec<f64>,
+    /// `seat.crest_factor`.
+    pub seat_crest_factor: Vec<Option<f64>>,
+    /// `seat.basic_method_sufficient` (ISO 2631-1 6.2.2, 6.3.3).
+    pub basic_method_sufficient: Vec<bool>,
+    /// The intervals of lost contact of every wheel (`wheels[].contact_lost_count`, summed).
+    pub contact_lost_count: Vec<usize>,
+}
+
+impl TimeColumns {
+    /// `None` unless every listed speed has its time domain.
+    fn of(responses: &[SpeedResponse]) -> Option<Self> {
+        let runs: Vec<_> = responses
+            .iter()
+            .map(|r| r.time_domain.as_ref())
+            .collect::<Option<_>>()?;
+        if runs.is_empty() {
+            return None;
+        }
+        Some(Self {
+            seat_mtvv_m_s2: runs.iter().map(|t| t.seat.mtvv_m_s2).collect(),
+            seat_vdv_m_s1_75: runs.iter().map(|t| t.seat.vdv_m_s1_75).collect(),
+            seat_crest_factor: runs.iter().map(|t| t.seat.crest_factor).collect(),
+            basic_method_sufficient: runs
+                .iter()
+                .map(|t| t.seat.basic_method_sufficient)
+                .collect(),
+            contact_lost_count: runs
+                .iter()
+                .map(|t| t.wheels.values().map(|w| w.contact_lost_count).sum())
+                .collect(),
+        })
+    }
 }
 
 impl SpeedColumns {
@@ -91,6 +139,7 @@ impl SpeedColumns {
             }),
             dlc_front: each(responses, |r| r.tyre_load.as_ref().map(|l| l.front().dlc)),
             dlc_rear: each(responses, |r| r.tyre_load.as_ref().map(|l| l.rear().dlc)),
+            time_domain: TimeColumns::of(responses),
         }
     }
 }
@@ -114,7 +163,8 @@ pub struct Summary<'a> {
 }
 
 /// The summary of `report`: borrowed from it, nothing recomputed; the warnings cut to the
-/// first that fit in [`SUMMARY_MAX_BYTES`].
+/// first that fit in [`SUMMARY_MAX_BYTES`] ([`SUMMARY_TIME_DOMAIN_MAX_BYTES`] with the time
+/// domain).
 pub fn summary(report: &Report) -> Summary<'_> {
     let iso = report.iso8608.as_ref().map(|i: &Iso8608| IsoSummary {
         class: i.class,
@@ -141,12 +191,17 @@ pub fn summary(report: &Report) -> Summary<'_> {
         warning_count: report.warnings.len(),
         warnings: &[],
     };
+    let max_bytes = if s.responses.time_domain.is_some() {
+        SUMMARY_TIME_DOMAIN_MAX_BYTES
+    } else {
+        SUMMARY_MAX_BYTES
+    };
     // Each warning adds its JSON string and a comma to the summary without any.
     let mut size = serde_json::to_vec(&s).map_or(usize::MAX, |v| v.len());
     let mut fit = 0;
     for (i, w) in report.warnings.iter().enumerate() {
         let grows = serde_json::to_vec(w).map_or(usize::MAX, |v| v.len()) + usize::from(i > 0);
-        if size.saturating_add(grows) >= SUMMARY_MAX_BYTES {
+        if size.saturating_add(grows) >= max_bytes {
             break;
         }
         size += grows;

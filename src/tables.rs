@@ -4,6 +4,7 @@
 //! (`null` in the JSON) is an empty cell.
 
 use crate::output::Needs;
+use crate::spectral::time::drive::TimeSeries;
 use crate::spectral::{InvalidInput, Report};
 
 /// The tables, by their names in `table=`.
@@ -16,10 +17,11 @@ pub enum TableKind {
     LocalizedRoughness,
     Responses,
     SpeedSweep,
+    TimeDomain,
 }
 
 impl TableKind {
-    pub const ALL: [TableKind; 7] = [
+    pub const ALL: [TableKind; 8] = [
         TableKind::Psd,
         TableKind::Bands,
         TableKind::IriSegments,
@@ -27,6 +29,7 @@ impl TableKind {
         TableKind::LocalizedRoughness,
         TableKind::Responses,
         TableKind::SpeedSweep,
+        TableKind::TimeDomain,
     ];
 
     pub fn name(self) -> &'static str {
@@ -38,6 +41,7 @@ impl TableKind {
             TableKind::LocalizedRoughness => "localized_roughness",
             TableKind::Responses => "responses",
             TableKind::SpeedSweep => "speed_sweep",
+            TableKind::TimeDomain => "time_domain",
         }
     }
 
@@ -46,6 +50,7 @@ impl TableKind {
         match self {
             TableKind::ContinuousIri => Some(Needs::ContinuousIri),
             TableKind::SpeedSweep => Some(Needs::SpeedSweep),
+            TableKind::TimeDomain => Some(Needs::TimeSeries),
             _ => None,
         }
     }
@@ -377,6 +382,65 @@ pub fn speed_sweep(report: &Report) -> Result<String, InvalidInput> {
     Ok(csv.finish())
 }
 
+/// The time domain's series, one row per point of every listed speed's series:
+/// `speed_kmh,station_m,time_s,seat_weighted_m_s2,pitch_weighted_rad_s2` (and
+/// `roll_weighted_rad_s2` for a vehicle on axles), then `tyre_force_n_{wheel}` per wheel.
+///
+/// # Errors
+/// An [`InvalidInput`] for field `table` naming the option to set when the report has no series
+/// (computed only when asked).
+pub fn time_domain(report: &Report) -> Result<String, InvalidInput> {
+    let runs: Vec<(f64, &TimeSeries)> = report
+        .responses
+        .iter()
+        .filter_map(|r| {
+            let s = r.time_domain.as_ref()?.series.as_ref()?;
+            Some((r.speed_kmh, s))
+        })
+        .collect();
+    let Some((_, first)) = runs.first() else {
+        return Err(Needs::TimeSeries.refusal("table", TableKind::TimeDomain.name()));
+    };
+    let rolls = first.roll_weighted_rad_s2.is_some();
+    let mut columns: Vec<String> = [
+        "speed_kmh",
+        "station_m",
+        "time_s",
+        "seat_weighted_m_s2",
+        "pitch_weighted_rad_s2",
+    ]
+    .map(String::from)
+    .to_vec();
+    if rolls {
+        columns.push("roll_weighted_rad_s2".into());
+    }
+    columns.extend(
+        first
+            .tyre_force_n
+            .keys()
+            .map(|w| format!("tyre_force_n_{w}")),
+    );
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let mut csv = Csv::new(&names);
+    for (speed, s) in runs {
+        for i in 0..s.station_m.len() {
+            csv.row(
+                [
+                    Some(speed),
+                    Some(s.station_m[i]),
+                    Some(s.time_s[i]),
+                    Some(s.seat_weighted_m_s2[i]),
+                    Some(s.pitch_weighted_rad_s2[i]),
+                ]
+                .into_iter()
+                .chain(s.roll_weighted_rad_s2.as_ref().map(|r| Some(r[i])))
+                .chain(s.tyre_force_n.values().map(|f| Some(f[i]))),
+            );
+        }
+    }
+    Ok(csv.finish())
+}
+
 /// The table `kind` of `report`.
 ///
 /// # Errors
@@ -391,5 +455,6 @@ pub fn table(kind: TableKind, report: &Report) -> Result<String, InvalidInput> {
         TableKind::LocalizedRoughness => Ok(localized_roughness(report)),
         TableKind::Responses => Ok(responses(report)),
         TableKind::SpeedSweep => speed_sweep(report),
+        TableKind::TimeDomain => time_domain(report),
     }
 }

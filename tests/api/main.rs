@@ -24,5 +24,6 @@ mod readonly;
 mod roughness;
 mod socket;
 mod tables;
+mod time_domain;
 mod uploads;
 mod vibration;

@@ -663,3 +663,80 @@ pub fn drive(
         warning,
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectral::synthetic::SplitMix64 as Rng;
+
+    /// The definition, sample by sample: above every earlier and at least every later |a|
+    /// within `half` either side; the largest first, the earlier on ties.
+    fn peaks_by_definition(a: &[f64], half: usize) -> Vec<(usize, f64)> {
+        let m: Vec<f64> = a.iter().map(|v| v.abs()).collect();
+        let mut found: Vec<usize> = (0..a.len())
+            .filter(|&i| {
+                let lo = i.saturating_sub(half);
+                let hi = (i + half + 1).min(a.len());
+                m[i] > 0.0
+                    && m[lo..i].iter().all(|&x| x < m[i])
+                    && m[i + 1..hi].iter().all(|&x| x <= m[i])
+            })
+            .collect();
+        found.sort_by(|&i, &j| m[j].total_cmp(&m[i]).then(i.cmp(&j)));
+        found.into_iter().take(PEAKS).map(|i| (i, a[i])).collect()
+    }
+
+    #[test]
+    fn the_streamed_peaks_are_those_of_the_definition() {
+        let mut rng = Rng::new(4);
+        for (len, half, levels) in [
+            (2000, 25, 0),
+            (3000, 1, 0),
+            (500, 60, 4),
+            (50, 80, 3),
+            (1, 5, 0),
+        ] {
+            // With few levels, ties are many: the first of equal samples must win.
+            let a: Vec<f64> = (0..len)
+                .map(|_| {
+                    let x = rng.next_f64() * 2.0 - 1.0;
+                    if levels > 0 {
+                        (x * levels as f64).round()
+                    } else {
+                        x
+                    }
+                })
+                .collect();
+            let mut p = Peaks::new(half);
+            a.iter().for_each(|&v| p.push(v));
+            assert_eq!(
+                p.finish(),
+                peaks_by_definition(&a, half),
+                "{len} samples, half {half}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_work_and_the_series_are_bounded_before_anything_runs() {
+        // 1 km/h on 1 m: 0.278 samples a second, 180 substeps a sample.
+        assert_eq!(run_size(1001, 1.0, 1.0 / 3.6), (180, 180_001));
+        assert_eq!(run_size(1001, 0.1, 80.0 / 3.6), (1, 1001));
+        // At the bound and one sample above it: 32 Mi samples in one run of one step a sample.
+        let ok = TimeDomainOptions::default();
+        assert!(check(MAX_TIME_SAMPLES, 0.1, &[80.0], &ok).is_ok());
+        let e = check(MAX_TIME_SAMPLES + 1, 0.1, &[80.0], &ok).unwrap_err();
+        assert_eq!(e.field, "time_domain");
+        // A series of 100 000 points passes, 100 001 does not (99 999 m every 1 m, then 100 000).
+        let one = TimeDomainOptions::new(Some(1.0)).unwrap();
+        assert!(check(99_999 * 4 + 1, 0.25, &[80.0], &one).is_ok());
+        let e = check(100_000 * 4 + 1, 0.25, &[80.0], &one).unwrap_err();
+        assert_eq!(e.field, "time_domain.step_m");
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1.0000001e6] {
+            assert_eq!(
+                TimeDomainOptions::new(Some(bad)).unwrap_err().field,
+                "time_domain.step_m"
+            );
+        }
+    }
+}
