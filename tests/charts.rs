@@ -680,3 +680,221 @@ fn summary_is_small_and_carries_the_reports_figures() {
         "include"
     );
 }
+
+/// The class C example (mm) on the full car at 80 and 120 km/h with the time domain's series
+/// every 1 m: the chart draws the first speed.
+fn class_c_full_car() -> Report {
+    let path = format!(
+        "{}/examples/profiles/synthetic_class_c.csv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let table = read_text(&std::fs::read(path).unwrap(), 1_000_000).unwrap();
+    let query = UploadQuery {
+        units: Some(ridespec::spectral::Units::Mm),
+        speeds_kmh: Some("80,120".into()),
+        vehicle: Some("eom-full-car".into()),
+        time_step_m: Some(1.0),
+        ..UploadQuery::default()
+    };
+    AnalysisInputs::from_table(table, None, &query.options().unwrap(), 1_000_000)
+        .unwrap()
+        .analyze()
+        .unwrap()
+}
+
+/// 400 m of an ISO 8608 class F road (G_d(n0) = 4096e-6 m³) under the half-car at 110 km/h:
+/// the wheels leave the road.
+fn class_f_half_car() -> Report {
+    use ridespec::spectral::response::Speeds;
+    use ridespec::spectral::time::TimeDomainOptions;
+    use ridespec::spectral::{analyze, vehicle::preset, AnalysisOptions, Profile, Units};
+    let dx = 0.1;
+    let z = ridespec::spectral::synthetic::iso_profile(4000, dx, 4096e-6, 2.0, 7);
+    let profile = Profile::uniform(vec![z], dx, 0.0, Units::M).unwrap();
+    let options = AnalysisOptions {
+        speeds: Some(Speeds::new(vec![110.0]).unwrap()),
+        time_domain: Some(TimeDomainOptions::new(Some(0.5)).unwrap()),
+        ..AnalysisOptions::default()
+    };
+    analyze(&profile, &preset("barbosa-2011").unwrap(), &options).unwrap()
+}
+
+/// The circles of a stroke colour, as their centres in pixels.
+fn rings(doc: &Document, colour: &str) -> Vec<(f64, f64)> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("stroke") == Some(colour))
+        .map(|n| {
+            let c = |a| n.attribute(a).unwrap().parse::<f64>().unwrap();
+            (c("cx"), c("cy"))
+        })
+        .collect()
+}
+
+/// The polylines of a colour lying inside a frame's plotting area (a legend sample of a panel
+/// lies inside it too: two vertices).
+fn polylines_in(doc: &Document, colour: &str, f: &Frame) -> Vec<Vec<(f64, f64)>> {
+    let inside = |&(x, y): &(f64, f64)| {
+        x >= f64::from(f.x_px[0]) - 0.5
+            && x <= f64::from(f.x_px[1]) + 0.5
+            && y >= f64::from(f.y_px[0]) - 0.5
+            && y <= f64::from(f.y_px[1]) + 0.5
+    };
+    polylines(doc, colour)
+        .into_iter()
+        .filter(|l| l.iter().all(inside))
+        .collect()
+}
+
+/// The seat panel rings each of the report's peaks where the frame's axis arithmetic puts its
+/// station and value, and draws a vertex per series point; the force panel a line per wheel, a
+/// vertex per point at the wheel's own station (the front axle's minus its distance behind),
+/// and no shade when no wheel leaves the road.
+#[test]
+fn time_domain_chart_rings_each_peak_and_draws_each_wheels_force() {
+    let report = class_c_full_car();
+    let out = charts::chart(ChartKind::TimeDomain, &report, "synthetic_class_c.csv").unwrap();
+    keep("time_domain_class_c", &out.svg);
+    let doc = Document::parse(&out.svg).unwrap();
+    assert_eq!(out.frames.len(), 2);
+    let td = report.responses[0].time_domain.as_ref().unwrap();
+    let series = td.series.as_ref().unwrap();
+    assert_labels(
+        &doc,
+        &[
+            "Station of the front axle (m)",
+            "Station of the wheel (m)",
+            "Weighted acceleration a_wz (m/s²)",
+            "Tyre force (N)",
+            "a_wz, a point every 1 m",
+        ],
+    );
+    assert!(texts(&doc)
+        .iter()
+        .any(|t| t.starts_with("Time domain at 80 km/h (the first of 2 listed speeds)")));
+
+    // One ring per peak (and the legend's), at the peak's station and a_w.
+    let seat = out.frames[0];
+    let peaks = &td.seat.peaks;
+    assert_eq!(peaks.len(), ridespec::spectral::time::drive::PEAKS);
+    let drawn = rings(&doc, &hex(charts::colour(1)));
+    assert_eq!(drawn.len(), peaks.len() + 1);
+    for (p, (x, y)) in peaks.iter().zip(&drawn) {
+        let (px, py) = pixel(&seat, p.station_m, p.weighted_m_s2);
+        assert_close("peak x", *x, px, 0.0, 1.0);
+        assert_close("peak y", *y, py, 0.0, 1.0);
+    }
+    // The series: a vertex per point of the report's.
+    let line: usize = polylines_in(&doc, &hex(charts::colour(0)), &seat)
+        .iter()
+        .map(Vec::len)
+        .sum();
+    assert_eq!(line, series.station_m.len() + LEGEND);
+
+    // The force panel: each wheel's line at its own station.
+    let force = out.frames[1];
+    let wheels = [
+        ("axle_1_left", 0.0),
+        ("axle_1_right", 0.0),
+        ("axle_2_left", 1.189 + 1.696),
+        ("axle_2_right", 1.189 + 1.696),
+    ];
+    assert_eq!(
+        series.tyre_force_n.keys().collect::<Vec<_>>(),
+        wheels.iter().map(|w| w.0).collect::<Vec<_>>()
+    );
+    for (i, (name, behind)) in wheels.iter().enumerate() {
+        let f = &series.tyre_force_n[*name];
+        let lines = polylines_in(&doc, &hex(charts::colour(i)), &force);
+        let data = lines.iter().max_by_key(|l| l.len()).unwrap();
+        let on_road: Vec<(f64, f64)> = series
+            .station_m
+            .iter()
+            .zip(f)
+            .map(|(x, f)| (x - behind, *f))
+            .filter(|p| p.0 >= series.station_m[0] - 1e-9)
+            .collect();
+        assert_eq!(data.len(), on_road.len(), "{name}");
+        for (got, want) in [
+            (data[0], on_road[0]),
+            (data[data.len() - 1], on_road[on_road.len() - 1]),
+        ] {
+            let (px, py) = pixel(&force, want.0, want.1);
+            assert_close(format_args!("{name} x"), got.0, px, 0.0, 1.0);
+            assert_close(format_args!("{name} y"), got.1, py, 0.0, 1.0);
+        }
+        assert!(td.wheels[*name].contact_lost.is_empty());
+    }
+    // The zero line across the panel.
+    let zero = polylines_in(&doc, &hex(EMPHASIS), &force);
+    let y0 = pixel(&force, 0.0, 0.0).1;
+    assert!(
+        zero.iter()
+            .any(|l| l.len() == 2 && (l[0].1 - y0).abs() <= 1.0 && (l[1].0 - l[0].0) > 700.0),
+        "{zero:?}"
+    );
+    let shaded = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("opacity") == Some("0.25"))
+        .count();
+    assert_eq!(shaded, 0);
+
+    // Without the series: nothing to draw, naming the option.
+    match charts::chart(ChartKind::TimeDomain, &sorel(), SOURCE) {
+        Err(charts::ChartError::NoData(why)) => assert!(why.contains("time_step_m"), "{why}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// On a class F road at 110 km/h the half-car's wheels leave the road: one shaded rectangle per
+/// listed interval in its wheel's colour, its edges where the frame's axis arithmetic puts the
+/// interval's first and last sample's stations, half a simulated sample's spacing out (at least
+/// a pixel wide).
+#[test]
+fn time_domain_chart_shades_each_interval_a_wheel_leaves_the_road() {
+    let report = class_f_half_car();
+    let out = charts::chart(ChartKind::TimeDomain, &report, "class F").unwrap();
+    keep("time_domain_class_f", &out.svg);
+    let doc = Document::parse(&out.svg).unwrap();
+    let r = &report.responses[0];
+    let td = r.time_domain.as_ref().unwrap();
+    let half = r.speed_mps / td.sample_rate_hz / 2.0;
+    let force = out.frames[1];
+    let (mut listed, mut total) = (0, 0);
+    for (i, name) in ["front", "rear"].iter().enumerate() {
+        let w = &td.wheels[*name];
+        let fill = hex(charts::colour(i));
+        let shaded: Vec<_> = doc
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("rect")
+                    && n.attribute("opacity") == Some("0.25")
+                    && n.attribute("fill") == Some(fill.as_str())
+            })
+            .collect();
+        assert_eq!(shaded.len(), w.contact_lost.len(), "{name}");
+        for (r, c) in shaded.iter().zip(&w.contact_lost) {
+            let a = |k| r.attribute(k).unwrap().parse::<f64>().unwrap();
+            let (x0, x1) = (
+                pixel(&force, c.start_m - half, 0.0).0,
+                pixel(&force, c.end_m + half, 0.0).0,
+            );
+            assert_close("start", a("x"), x0, 0.0, 1.0);
+            assert_close("end", a("x") + a("width"), x1.max(x0 + 1.0), 0.0, 1.5);
+            assert_close("top", a("y"), f64::from(force.y_px[0]), 0.0, 1.0);
+        }
+        listed += w.contact_lost.len();
+        total += w.contact_lost_count;
+    }
+    assert!(td.wheels["front"].contact_lost_count > 0);
+    assert!(listed > 0);
+    let caption = if listed == total {
+        format!("shaded: {total} intervals")
+    } else {
+        format!("{listed} of {total} intervals")
+    };
+    assert!(
+        texts(&doc).iter().any(|t| t.contains(&caption)),
+        "{caption} in {:?}",
+        texts(&doc)
+    );
+}

@@ -4,17 +4,21 @@
 //!
 //! * [`road`] — the road: PSD with the ISO 8608 class bounds, segment IRI bars, continuous IRI.
 //! * [`ride`] — the vehicle: inertance and acceleration PSD per speed, speed-sweep lines.
-//! * [`plot`] — the renderer: panels of lines, bars, spans and labels, as SVG.
+//! * [`time`] — the vehicle driven along the road: weighted seat acceleration with its peaks,
+//!   tyre force with the contact-loss intervals.
+//! * [`plot`] — the renderer: panels of lines, bars, spans, markers and labels, as SVG.
 //! * `ticks` — the renderer's axis ranges, ticks and tick labels (no drawing).
 
 pub mod plot;
 pub mod ride;
 pub mod road;
 mod ticks;
+pub mod time;
 
 pub use plot::{render, Axes, Axis, Frame, LegendAt, Mark, Panel, Rendered, Scale, Series};
 pub use ride::{acceleration_chart, inertance_chart, speed_sweep_chart};
 pub use road::{continuous_iri_chart, iri_chart, psd_chart, ContinuousIriSeries};
+pub use time::time_domain_chart;
 
 use crate::output::Needs;
 use crate::spectral::Report;
@@ -87,17 +91,19 @@ pub enum ChartKind {
     Inertance,
     Acceleration,
     SpeedSweep,
+    TimeDomain,
 }
 
 impl ChartKind {
     /// Every kind, in the order a page shows them.
-    pub const ALL: [ChartKind; 6] = [
+    pub const ALL: [ChartKind; 7] = [
         ChartKind::Psd,
         ChartKind::Iri,
         ChartKind::ContinuousIri,
         ChartKind::Inertance,
         ChartKind::Acceleration,
         ChartKind::SpeedSweep,
+        ChartKind::TimeDomain,
     ];
 
     pub fn name(self) -> &'static str {
@@ -108,6 +114,7 @@ impl ChartKind {
             ChartKind::Inertance => "inertance",
             ChartKind::Acceleration => "acceleration",
             ChartKind::SpeedSweep => "speed_sweep",
+            ChartKind::TimeDomain => "time_domain",
         }
     }
 
@@ -116,6 +123,7 @@ impl ChartKind {
         match self {
             ChartKind::ContinuousIri => Some(Needs::ContinuousIri),
             ChartKind::SpeedSweep => Some(Needs::SpeedSweep),
+            ChartKind::TimeDomain => Some(Needs::TimeSeries),
             _ => None,
         }
     }
@@ -142,8 +150,8 @@ impl ChartKind {
 /// The chart `kind` of `report`, titled with `source` (the input's name).
 ///
 /// # Errors
-/// [`ChartError::NoData`] when the report has nothing the chart draws: for the continuous IRI
-/// and the speed sweep, when the request did not ask for them ([`ChartKind::needs`] says which
+/// [`ChartError::NoData`] when the report has nothing the chart draws: for the continuous IRI,
+/// the speed sweep and the time domain's series, when the request did not ask for them ([`ChartKind::needs`] says which
 /// option to set).
 pub fn chart(kind: ChartKind, report: &Report, source: &str) -> Result<Rendered, ChartError> {
     match kind {
@@ -156,5 +164,6 @@ pub fn chart(kind: ChartKind, report: &Report, source: &str) -> Result<Rendered,
             Some(rows) => speed_sweep_chart(rows, source),
             None => Err(ChartError::NoData(Needs::SpeedSweep.how().into())),
         },
+        ChartKind::TimeDomain => time_domain_chart(report, source),
     }
 }

@@ -89,8 +89,15 @@ pub enum Mark {
     Line { points: Vec<(f64, f64)>, width: u32 },
     /// Bars `[x0, x1, height]` from the bottom of the axis; one rectangle per bar.
     Bars(Vec<[f64; 3]>),
-    /// Shaded spans `[x0, x1]` over the panel's whole height; one rectangle per span.
+    /// Shaded spans `[x0, x1]` over the panel's whole height, each at least a pixel wide; one
+    /// rectangle per span.
     Spans(Vec<[f64; 2]>),
+    /// Ring markers (circles of `radius` px, not filled) at points; one circle per drawable
+    /// point.
+    Points {
+        points: Vec<(f64, f64)>,
+        radius: u32,
+    },
     /// A text label at a point.
     Text { at: (f64, f64), text: String },
 }
@@ -242,7 +249,7 @@ where
                             .map(|r| PathElement::new(r, colour.stroke_width(width))),
                     )
                     .map_err(draw)?;
-                Some((a, false, width))
+                Some((a, Sample::Line(width)))
             }
             Mark::Bars(bars) => {
                 let rects = bars.iter().filter_map(|&[x0, x1, h]| {
@@ -252,17 +259,30 @@ where
                         colour.mix(0.85).filled(),
                     ))
                 });
-                Some((chart.draw_series(rects).map_err(draw)?, true, 0))
+                Some((chart.draw_series(rects).map_err(draw)?, Sample::Box))
             }
             Mark::Spans(spans) => {
+                // At least a pixel wide, so that a span narrower than a pixel still shows.
+                let px = chart.plotting_area().get_pixel_range().0;
+                let one_px = (xr[1] - xr[0]) / f64::from((px.end - px.start - 1).max(1));
                 let rects = spans.iter().filter_map(|&[x0, x1]| {
                     let (x0, x1) = (xs.to_coord(x0)?, xs.to_coord(x1)?);
+                    let x1 = x1.max(x0 + one_px);
                     Some(Rectangle::new(
                         [(x0.max(xr[0]), yr[0]), (x1.min(xr[1]), yr[1])],
                         colour.mix(0.25).filled(),
                     ))
                 });
-                Some((chart.draw_series(rects).map_err(draw)?, true, 0))
+                Some((chart.draw_series(rects).map_err(draw)?, Sample::Box))
+            }
+            Mark::Points { points, radius } => {
+                let r = *radius as i32;
+                let rings = points.iter().filter_map(|&(x, y)| {
+                    let (x, y) = (xs.to_coord(x)?, ys.to_coord(y)?);
+                    Some(Circle::new((x, y), r, colour.stroke_width(2)))
+                });
+                let a = chart.draw_series(rings).map_err(draw)?;
+                Some((a, Sample::Ring(r)))
             }
             Mark::Text { at, text } => {
                 if let (Some(x), Some(y)) = (xs.to_coord(at.0), ys.to_coord(at.1)) {
@@ -278,17 +298,26 @@ where
                 None
             }
         };
-        if let (Some((anno, filled, width)), Some(name)) = (anno, &s.name) {
+        if let (Some((anno, sample)), Some(name)) = (anno, &s.name) {
             legend = true;
             let anno = anno.label(name.as_str());
-            if filled {
-                anno.legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 18, y + 6)], colour.mix(0.6).filled())
-                });
-            } else {
-                anno.legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(width.max(2)))
-                });
+            match sample {
+                Sample::Box => {
+                    anno.legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 6), (x + 18, y + 6)], colour.mix(0.6).filled())
+                    });
+                }
+                Sample::Line(width) => {
+                    anno.legend(move |(x, y)| {
+                        PathElement::new(
+                            vec![(x, y), (x + 18, y)],
+                            colour.stroke_width(width.max(2)),
+                        )
+                    });
+                }
+                Sample::Ring(r) => {
+                    anno.legend(move |(x, y)| Circle::new((x + 9, y), r, colour.stroke_width(2)));
+                }
             }
         }
     }
@@ -317,6 +346,14 @@ where
         x_coord: xr,
         y_coord: yr,
     })
+}
+
+/// A legend entry's sample: a line of a width, a filled box (bars, spans) or a ring of a radius.
+#[derive(Clone, Copy)]
+enum Sample {
+    Line(u32),
+    Box,
+    Ring(i32),
 }
 
 fn draw<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> ChartError {

@@ -20,7 +20,7 @@ fn coords(panel: &Panel, along_x: bool) -> Vec<f64> {
     let mut v = Vec::new();
     for s in &panel.series {
         match &s.mark {
-            Mark::Line { points, .. } => {
+            Mark::Line { points, .. } | Mark::Points { points, .. } => {
                 v.extend(points.iter().map(|p| if along_x { p.0 } else { p.1 }))
             }
             Mark::Bars(bars) if along_x => v.extend(bars.iter().flat_map(|b| [b[0], b[1]])),

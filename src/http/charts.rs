@@ -20,8 +20,8 @@ use axum::response::Response;
 /// Longest input name a chart title carries (characters).
 pub const MAX_NAME_CHARS: usize = 80;
 
-/// A chart of the analysis: `psd`, `iri`, `continuous_iri`, `inertance`, `acceleration` or
-/// `speed_sweep`.
+/// A chart of the analysis: `psd`, `iri`, `continuous_iri`, `inertance`, `acceleration`,
+/// `speed_sweep` or `time_domain`.
 ///
 /// Takes the bodies of `/v1/analyses` (JSON, `text/csv` / `text/plain` with the options in the
 /// query string, or multipart), and `name`, the input's name for the title; an unknown chart, or
@@ -29,14 +29,18 @@ pub const MAX_NAME_CHARS: usize = 80;
 /// `iri.continuous` with the localized-roughness threshold and areas, `speed_sweep` its
 /// `speed_sweep`; a request that does not ask for them gets them with their defaults (the
 /// series every 1 m, as `iri_continuous_m=1`, over the roughness base length; the speeds 20 to
-/// 120 km/h by 5, as `speeds=20:120:5`). A `speed_sweep` chart beside listed speeds
-/// (`speeds_kmh`) is a 422 naming `kind` and the option to set.
+/// 120 km/h by 5, as `speeds=20:120:5`). `time_domain` draws the first listed speed's
+/// `time_domain`: the seat's Wk-weighted acceleration along the road with its largest peaks
+/// ringed, and each wheel's total tyre force with the intervals where it leaves the road
+/// shaded; a request without `time_step_m` gets the series every 1 m (as `time_domain=true&
+/// time_step_m=1`). A `speed_sweep` chart beside listed speeds (`speeds_kmh`) is a 422 naming
+/// `kind` and the option to set.
 #[utoipa::path(
     post,
     path = "/v1/charts/{kind}",
     tag = "analyses",
     params(
-        ("kind" = String, Path, description = "psd, iri, continuous_iri, inertance, acceleration or speed_sweep"),
+        ("kind" = String, Path, description = "psd, iri, continuous_iri, inertance, acceleration, speed_sweep or time_domain"),
         ("name" = Option<String>, Query, description = "The input's name, for the chart's title (text uploads)"),
         UploadQuery
     ),
