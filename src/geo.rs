@@ -5,8 +5,10 @@
 //! `[longitude, latitude]` order (WGS 84 degrees): its ends interpolated along the stations, the
 //! profile's positions inside kept at most one every `geo_step_m`. Every feature's properties
 //! carry `kind` (`iri_segment` or `localized_roughness`), `source` and its stations and figures.
-//! A Point per time-domain shock peak belongs here too once the report carries the time domain:
-//! [`features`] is the one place that lists what a report puts on the map.
+//! When the report has the time domain (SPEC §1.15), each speed adds a Point per seat peak
+//! (`time_domain_peak`, at the front axle's station) and a LineString per interval where a wheel
+//! leaves the road (`contact_lost`, the wheel's own stations). [`features`] is the one place
+//! that lists what a report puts on the map.
 
 use crate::spectral::route::Route;
 use crate::spectral::Report;
@@ -49,8 +51,58 @@ pub fn features(report: &Report, route: &Route, step_m: f64, source: &str) -> Ve
             }),
         )
     });
-    // Time-domain shock peaks (SPEC §1.15) join here as Points when the report carries them.
-    segments.chain(areas).collect()
+    segments
+        .chain(areas)
+        .chain(time_domain(report, route, step_m, source))
+        .collect()
+}
+
+/// The time domain's features, speed by speed: a Point per seat peak at the front axle's station,
+/// then per wheel a LineString per listed interval of lost contact, over the samples it covers
+/// (half a simulated sample's spacing either side of its first and last sample's station, so
+/// that an interval of one sample is a line of one spacing); none without the time domain.
+fn time_domain<'a>(
+    report: &'a Report,
+    route: &'a Route,
+    step_m: f64,
+    source: &'a str,
+) -> impl Iterator<Item = Feature> + 'a {
+    report.responses.iter().flat_map(move |r| {
+        let Some(td) = &r.time_domain else {
+            return Vec::new();
+        };
+        let half = r.speed_mps / td.sample_rate_hz / 2.0;
+        let peaks = td.seat.peaks.iter().map(|p| Feature {
+            geometry: Some(Geometry::new_point(route.at(p.station_m))),
+            ..feature(
+                Vec::new(),
+                json!({
+                    "kind": "time_domain_peak",
+                    "source": source,
+                    "speed_kmh": r.speed_kmh,
+                    "station_m": p.station_m,
+                    "time_s": p.time_s,
+                    "weighted_m_s2": p.weighted_m_s2,
+                }),
+            )
+        });
+        let lost = td.wheels.iter().flat_map(|(wheel, w)| {
+            w.contact_lost.iter().map(move |c| {
+                feature(
+                    route.path(c.start_m - half, c.end_m + half, step_m),
+                    json!({
+                        "kind": "contact_lost",
+                        "source": source,
+                        "wheel": wheel,
+                        "speed_kmh": r.speed_kmh,
+                        "start_m": c.start_m,
+                        "end_m": c.end_m,
+                    }),
+                )
+            })
+        });
+        peaks.chain(lost).collect()
+    })
 }
 
 fn feature(positions: Vec<[f64; 2]>, properties: Value) -> Feature {
@@ -129,7 +181,9 @@ pub struct GeoJsonCollection {
     /// `FeatureCollection`.
     #[schema(example = "FeatureCollection")]
     r#type: String,
-    /// A LineString per IRI segment, then one per localized-roughness area.
+    /// A LineString per IRI segment, then one per localized-roughness area; with the time domain
+    /// (`time_domain=true`), per speed a Point per seat peak (`time_domain_peak`) and a
+    /// LineString per interval a wheel leaves the road (`contact_lost`).
     features: Vec<GeoJsonFeature>,
 }
 
@@ -148,11 +202,14 @@ pub struct GeoJsonFeature {
 #[derive(utoipa::ToSchema)]
 #[allow(dead_code)]
 pub struct GeoJsonLineString {
-    /// `LineString`.
+    /// `LineString` (a `Point` for a `time_domain_peak`, its `coordinates` one position: the
+    /// peak's station interpolated along the stations).
     #[schema(example = "LineString")]
     r#type: String,
     /// `[longitude, latitude]` (WGS 84 degrees): the stretch's start and end interpolated along
     /// the stations, and the profile's positions between them at most one every `geo_step_m`.
+    /// A `contact_lost` line runs from half a simulated sample's spacing before `start_m` to half
+    /// one after `end_m`.
     #[schema(min_items = 2)]
     coordinates: Vec<[f64; 2]>,
 }
@@ -161,14 +218,24 @@ pub struct GeoJsonLineString {
 #[derive(utoipa::ToSchema)]
 #[allow(dead_code)]
 pub struct GeoJsonProperties {
-    /// `iri_segment` or `localized_roughness`.
+    /// `iri_segment`, `localized_roughness`, `time_domain_peak` or `contact_lost`.
     kind: String,
     /// The input: `upload` over HTTP, the file's path in the CLI.
     source: String,
-    /// Station of the start (m).
-    start_m: f64,
-    /// Station of the end (m).
-    end_m: f64,
+    /// Station of the start (m; of a `contact_lost` interval's first sample, the wheel's own).
+    start_m: Option<f64>,
+    /// Station of the end (m; of a `contact_lost` interval's last sample).
+    end_m: Option<f64>,
+    /// The speed of a time-domain feature (km/h).
+    speed_kmh: Option<f64>,
+    /// A peak's station, the front axle's (m).
+    station_m: Option<f64>,
+    /// A peak's time from the start of the run (s).
+    time_s: Option<f64>,
+    /// A peak's Wk-weighted seat acceleration, with its sign (m/s^2).
+    weighted_m_s2: Option<f64>,
+    /// The wheel of a `contact_lost` interval (`front`, `rear`, `axle_1_left`, ...).
+    wheel: Option<String>,
     /// A segment's IRI (m/km; the MRI with two tracks).
     m_per_km: Option<f64>,
     /// A segment's IRI (in/mi).

@@ -470,3 +470,97 @@ fn a_directory_is_one_feature_collection() {
     assert!(err.contains("1 of 3 inputs failed"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// With `time_domain=true` the collection adds, per speed, a Point per seat peak at its station
+/// and a LineString per interval a wheel leaves the road, over its samples (half a simulated
+/// sample's spacing either side), positions interpolated here from the example's rows. The
+/// example's millimetres read as metres make a road rough enough for the wheels to leave it.
+#[tokio::test]
+async fn the_time_domain_puts_its_peaks_and_contact_losses_on_the_map() {
+    let app = spawn_app();
+    let query = "speeds_kmh=60,90&time_domain=true";
+    let json = app
+        .post(&format!("/v1/analyses?{query}"), "text/csv", read(GEO))
+        .await
+        .json();
+    let g = app
+        .post(
+            &format!("/v1/analyses?{query}&format=geojson"),
+            "text/csv",
+            read(GEO),
+        )
+        .await
+        .json();
+    let rows = geo_rows();
+    let features = g["features"].as_array().unwrap();
+    let of = |kind: &str| -> Vec<&Value> {
+        features
+            .iter()
+            .filter(|f| f["properties"]["kind"] == kind)
+            .collect()
+    };
+    let close = |got: &Value, want: [f64; 2], what: &str| {
+        for k in 0..2 {
+            assert!(
+                (got[k].as_f64().unwrap() - want[k]).abs() < 1e-9,
+                "{what}: {got} {want:?}"
+            );
+        }
+    };
+    let (peaks, lost) = (of("time_domain_peak"), of("contact_lost"));
+    let (mut p, mut l) = (peaks.iter(), lost.iter());
+    let mut lost_total = 0;
+    for r in json["responses"].as_array().unwrap() {
+        let td = &r["time_domain"];
+        for want in td["seat"]["peaks"].as_array().unwrap() {
+            let f = p.next().expect("a peak feature");
+            assert_eq!(f["geometry"]["type"], "Point");
+            let props = &f["properties"];
+            assert_eq!(props["speed_kmh"], r["speed_kmh"]);
+            for k in ["station_m", "time_s", "weighted_m_s2"] {
+                assert_eq!(props[k], want[k], "{k}");
+            }
+            let x = want["station_m"].as_f64().unwrap();
+            close(&f["geometry"]["coordinates"], interpolate(&rows, x), "peak");
+        }
+        let half = r["speed_mps"].as_f64().unwrap() / td["sample_rate_hz"].as_f64().unwrap() / 2.0;
+        for (wheel, w) in td["wheels"].as_object().unwrap() {
+            for c in w["contact_lost"].as_array().unwrap() {
+                let f = l.next().expect("a contact-lost feature");
+                assert_eq!(f["geometry"]["type"], "LineString");
+                let props = &f["properties"];
+                assert_eq!(props["wheel"], wheel.as_str());
+                assert_eq!(props["speed_kmh"], r["speed_kmh"]);
+                assert_eq!(props["start_m"], c["start_m"]);
+                assert_eq!(props["end_m"], c["end_m"]);
+                let pos = f["geometry"]["coordinates"].as_array().unwrap();
+                assert!(pos.len() >= 2);
+                let (a, b) = (c["start_m"].as_f64().unwrap(), c["end_m"].as_f64().unwrap());
+                close(&pos[0], interpolate(&rows, a - half), "start");
+                close(pos.last().unwrap(), interpolate(&rows, b + half), "end");
+                lost_total += 1;
+            }
+        }
+    }
+    assert!(p.next().is_none() && l.next().is_none());
+    assert_eq!(peaks.len(), 2 * 5);
+    assert!(lost_total > 0, "no wheel left the road");
+    // Without the time domain: none of them.
+    let plain = app
+        .post(
+            "/v1/analyses?speeds_kmh=60,90&format=geojson",
+            "text/csv",
+            read(GEO),
+        )
+        .await
+        .json();
+    assert!(plain["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|f| f["geometry"]["type"] == "LineString"
+            && !f["properties"]["kind"]
+                .as_str()
+                .unwrap()
+                .contains("contact")));
+}
