@@ -322,3 +322,57 @@ test("a vehicle on axles: the full car's table filled from its preset, an axle a
     await browser.close();
   }
 });
+
+test("the time domain: ticked, its figures per speed equal the API's and its chart is drawn", async () => {
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: flags });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(String(e)));
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    await page.goto(base + "/");
+    await page.waitForSelector("#vehicle option", { state: "attached" });
+    await page.selectOption("#vehicle", "eom-full-car");
+    await page.selectOption("#units", "mm");
+    await page.fill("#speeds", "80,120");
+    await page.setInputFiles("#file", `${root}/examples/profiles/synthetic_class_c.csv`);
+    // Not ticked: no time-domain table, and the chart says how to have it.
+    await run(page);
+    assert.equal(await page.textContent("#status"), "Done.", await page.textContent("#problem"));
+    assert.equal(await page.isHidden("#time-domain-tables"), true);
+    assert.match(await page.textContent("#charts"), /tick Time domain above/);
+    await page.check("#time-domain");
+    await page.fill("#time-step", "2");
+    await run(page);
+    assert.equal(await page.textContent("#status"), "Done.", await page.textContent("#problem"));
+    const res = await fetch(base + "/v1/analyses?units=mm&speeds_kmh=80,120&vehicle=eom-full-car&time_domain=true", {
+      method: "POST", headers: { "Content-Type": "text/csv" },
+      body: await readFile(`${root}/examples/profiles/synthetic_class_c.csv`),
+    });
+    const report = await res.json();
+    assert.equal(report.responses.length, 2);
+    for (const [i, r] of report.responses.entries()) {
+      const t = r.time_domain;
+      for (const [id, v] of [["aw", t.seat.weighted_rms_m_s2], ["mtvv", t.seat.mtvv_m_s2], ["vdv", t.seat.vdv_m_s1_75],
+        ["crest", t.seat.crest_factor], ["mtvv-ratio", t.seat.mtvv_ratio], ["vdv-ratio", t.seat.vdv_ratio]]) {
+        assertShown(await page.textContent(`#td-${i}-${id}`), v, `${r.speed_kmh} km/h ${id}`);
+      }
+      assert.equal(await page.textContent(`#td-${i}-basic`), t.seat.basic_method_sufficient ? "sufficient" : "not sufficient");
+      assert.equal(Object.keys(t.wheels).length, 4);
+      for (const [name, w] of Object.entries(t.wheels)) {
+        assertShown(await page.textContent(`#td-${i}-${name}-min`), w.min_force_n, `${name} min`);
+        assertShown(await page.textContent(`#td-${i}-${name}-max`), w.max_force_n, `${name} max`);
+        assert.equal(await page.textContent(`#td-${i}-${name}-lost`), String(w.contact_lost_count));
+      }
+    }
+    // The chart, drawn from a request with the time domain's series.
+    const drawn = await page.$$eval("img.chart", (imgs) => imgs.filter((i) => i.complete && i.naturalWidth > 0).map((i) => i.alt));
+    assert.ok(drawn.some((a) => a.startsWith("Time domain")), drawn.join("; "));
+    assert.equal(drawn.length, 7, drawn.join("; "));
+    await page.screenshot({ path: `${out}/page-time-domain.png`, fullPage: true });
+    assert.equal(await overflow(page), 0, "nothing wider than the viewport");
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

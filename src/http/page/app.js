@@ -15,6 +15,7 @@ const CHARTS = [
   ["inertance", "Inertance per speed"],
   ["acceleration", "Acceleration PSD per speed"],
   ["speed_sweep", "Comfort and DLC against speed"],
+  ["time_domain", "Time domain: weighted seat acceleration and tyre force along the road"],
 ];
 // The half-car's parameters as the API names them (`vehicle` in a JSON body or a multipart
 // `options` part), with the labels and units the custom-parameter form shows.
@@ -60,7 +61,8 @@ const CUSTOM = "custom:";
 const FIELD_CONTROLS = {
   spacing_m: "spacing", units: "units", distance_units: "distance-units", speeds_kmh: "speeds",
   speeds: "sweep", vehicle: "vehicle", iri_segment_m: "segment", roughness_threshold_m_per_km: "threshold",
-  iri_units: "iri-units", profile: "file",
+  iri_units: "iri-units", profile: "file", time_domain: "time-domain", time_step_m: "time-step",
+  "time_domain.step_m": "time-step",
 };
 let file = null;
 const urls = [];
@@ -133,6 +135,13 @@ function query(extra) {
     if (id === "vehicle" && (v === CUSTOM || v === CUSTOM_AXLES)) continue;
     if (v !== "") q.set(el.name, v);
   }
+  // The time domain (SPEC §1.15), when ticked: its figures in every request, and its series
+  // every "Time series step" metres (for the chart, and in the JSON download).
+  if ($("time-domain").checked) {
+    q.set("time_domain", "true");
+    const step = $("time-step").value.trim();
+    if (step !== "") q.set("time_step_m", step);
+  }
   for (const [k, v] of Object.entries(extra || {})) {
     if (v === null) q.delete(k);
     else q.set(k, v);
@@ -147,7 +156,13 @@ function needs(name) {
     const range = $("sweep").value.trim();
     return range === "" ? null : { speeds: range, speeds_kmh: null };
   }
+  if (name === "time_domain") return $("time-domain").checked ? {} : null;
   return {};
+}
+
+// Why a chart or table of `name` is off (needs(name) is null): the field to fill.
+function offWhy(name) {
+  return name === "time_domain" ? "tick Time domain above to draw it" : "give a speed sweep (from:to:step) above to draw it";
 }
 
 // The custom parameters as the API's `vehicle` object, or null when a preset is chosen. A blank
@@ -470,7 +485,53 @@ function summary(report, vehicleName) {
       fmt(c.weighted_vertical_rms_m_s2), fmt(c.vibration_total_value_m_s2), reaction,
       fmt(front), fmt(rear), fmt(r.roll_acceleration_rms_rad_s2)]).cells[5].className = "";
   }
+  timeDomain(report);
   $("warnings").textContent = report.warnings.length ? "Warnings: " + report.warnings.join("; ") : "";
+}
+
+// Per speed with a time domain: the seat's ISO 2631-1 figures in time and per wheel the least
+// and greatest tyre force and how often it leaves the road. Cells carry ids `td-<speed
+// index>-<figure>` and `td-<speed index>-<wheel>-<figure>`.
+function timeDomain(report) {
+  const box = $("time-domain-tables");
+  box.replaceChildren();
+  const runs = report.responses.map((r, i) => [r, i]).filter(([r]) => r.time_domain);
+  box.hidden = runs.length === 0;
+  for (const [r, i] of runs) {
+    const t = r.time_domain;
+    const s = t.seat;
+    const table = document.createElement("table");
+    table.id = "td-" + i;
+    table.createCaption().textContent = "Time domain at " + r.speed_kmh + " km/h (" + fmt(t.duration_s, 4) + " s)";
+    const body = table.createTBody();
+    const cell = (tr, id) => { tr.cells[1].id = "td-" + i + "-" + id; };
+    cell(row(body, ["Seat a_w, Wk (m/s²)", fmt(s.weighted_rms_m_s2)]), "aw");
+    cell(row(body, ["MTVV (m/s²)", fmt(s.mtvv_m_s2)]), "mtvv");
+    cell(row(body, ["VDV (m/s¹·⁷⁵)", fmt(s.vdv_m_s1_75)]), "vdv");
+    cell(row(body, ["Crest factor", fmt(s.crest_factor)]), "crest");
+    cell(row(body, ["MTVV / a_w (limit 1.5)", fmt(s.mtvv_ratio)]), "mtvv-ratio");
+    cell(row(body, ["VDV / (a_w T¼) (limit 1.75)", fmt(s.vdv_ratio)]), "vdv-ratio");
+    cell(row(body, ["Basic method (ISO 2631-1 6.2.2)", s.basic_method_sufficient ? "sufficient" : "not sufficient"]), "basic");
+    const wheels = document.createElement("table");
+    wheels.id = "td-" + i + "-wheels";
+    wheels.createCaption().textContent = "Tyre force at " + r.speed_kmh + " km/h";
+    const head = wheels.createTHead().insertRow();
+    for (const h of ["Wheel", "Min (N)", "Max (N)", "Off the road"]) {
+      const th = document.createElement("th");
+      th.scope = "col";
+      th.textContent = h;
+      head.appendChild(th);
+    }
+    const wb = wheels.createTBody();
+    for (const [name, w] of Object.entries(t.wheels)) {
+      const tr = row(wb, [name.replace(/_/g, " "), fmt(w.min_force_n, 4), fmt(w.max_force_n, 4),
+        w.contact_lost_count + (w.contact_lost_count ? " × (" + fmt(w.contact_lost_length_m) + " m)" : "")]);
+      ["min", "max", "lost"].forEach((k, j) => { tr.cells[j + 1].id = "td-" + i + "-" + name + "-" + k; });
+    }
+    const pair = document.createElement("div");
+    pair.append(table, wheels);
+    box.appendChild(pair);
+  }
 }
 
 function downloads(jsonText, base) {
@@ -491,7 +552,7 @@ function downloads(jsonText, base) {
     const extra = needs(t);
     if (extra === null) {
       a.className = "off";
-      a.title = "Give a speed sweep (from:to:step) above for this table";
+      a.title = offWhy(t).replace(/^./, (c) => c.toUpperCase()).replace("draw it", "download this table");
       a.addEventListener("click", (ev) => ev.preventDefault());
       box.appendChild(a);
       continue;
@@ -619,7 +680,7 @@ async function charts(base) {
     box.appendChild(fig);
     const extra = needs(kind);
     if (extra === null) {
-      cap.textContent = caption + ": give a speed sweep (from:to:step) above to draw it.";
+      cap.textContent = caption + ": " + offWhy(kind) + ".";
       return;
     }
     const res = await post("/v1/charts/" + kind, { ...extra, name: base });
