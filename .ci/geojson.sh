@@ -18,6 +18,11 @@ example=examples/profiles/geo_route.csv
 "$bin" analyze "$example" --units mm --format geojson > "$work/cli.geojson"
 "$bin" analyze "$example" --units mm > "$work/cli.json"
 "$venv/bin/python" scripts/check_geojson.py "$example" "$work/cli.geojson" "$work/cli.json" 10
+# The time domain's peaks and contact losses: the example's millimetres read as metres make a
+# road rough enough for the wheels to leave it.
+"$bin" analyze "$example" --time-domain --speeds-kmh 60,90 --format geojson > "$work/cli-td.geojson"
+"$bin" analyze "$example" --time-domain --speeds-kmh 60,90 > "$work/cli-td.json"
+"$venv/bin/python" scripts/check_geojson.py "$example" "$work/cli-td.geojson" "$work/cli-td.json" 10
 
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 RIDESPEC_ADDR="127.0.0.1:$port" RUST_LOG=warn "$bin" >"$work/server.log" 2>&1 &
@@ -31,4 +36,7 @@ done
 curl -fsS -H 'Accept: application/geo+json' -H 'Content-Type: text/csv' --data-binary @"$example" \
     "http://127.0.0.1:$port/v1/analyses?units=mm&geo_step_m=2" > "$work/http.geojson"
 "$venv/bin/python" scripts/check_geojson.py "$example" "$work/http.geojson" "$work/cli.json" 2
-echo "geojson: the CLI's and the server's collections are valid RFC 7946 with the segment ends numpy interpolates"
+curl -fsS -H 'Accept: application/geo+json' -H 'Content-Type: text/csv' --data-binary @"$example" \
+    "http://127.0.0.1:$port/v1/analyses?time_domain=true&speeds_kmh=60,90" > "$work/http-td.geojson"
+"$venv/bin/python" scripts/check_geojson.py "$example" "$work/http-td.geojson" "$work/cli-td.json" 10
+echo "geojson: the CLI's and the server's collections are valid RFC 7946 with the segment ends, time-domain peaks and contact losses numpy interpolates"
