@@ -108,7 +108,7 @@ impl Profile {
 
     /// Every check of a profile but the spacing's (its message depends on where it came from).
     fn build(
-        mut tracks: Vec<Vec<f64>>,
+        tracks: Vec<Vec<f64>>,
         spacing_m: f64,
         start_m: f64,
         units: Units,
@@ -116,6 +116,19 @@ impl Profile {
     ) -> Result<Self, InvalidInput> {
         check_coordinate("profile.start_m", start_m)?;
         check_tracks(&tracks)?;
+        Self::build_checked(tracks, spacing_m, start_m, units, resampled)
+    }
+
+    /// [`Self::build`] of tracks [`check_tracks`] has passed (the start is checked again: one
+    /// comparison).
+    fn build_checked(
+        mut tracks: Vec<Vec<f64>>,
+        spacing_m: f64,
+        start_m: f64,
+        units: Units,
+        resampled: bool,
+    ) -> Result<Self, InvalidInput> {
+        check_coordinate("profile.start_m", start_m)?;
         let end = start_m + (tracks[0].len() - 1) as f64 * spacing_m;
         if !is_coordinate(end) {
             return Err(InvalidInput::new(
@@ -171,39 +184,25 @@ impl Profile {
             )
             .into());
         }
-        for (i, &s) in stations.iter().enumerate() {
-            // The field is named only for a refusal: formatted for every station, it was 2 M
-            // strings made and dropped, nearly half of `ridespec analyze` on 2 M samples.
-            if !is_coordinate(s) {
-                check_coordinate(&format!("profile.stations_m[{i}]"), s)?;
-            }
-            if i > 0 && s <= stations[i - 1] {
-                return Err(InvalidInput::new(
-                    format!("profile.stations_m[{i}]"),
-                    s,
-                    format!(
-                        "stations must increase strictly (previous {})",
-                        stations[i - 1]
-                    ),
-                )
-                .into());
-            }
-        }
-        if let Some(dx) = spacing_m {
-            positive("profile.spacing_m", dx)?;
-        }
+        // At least 2 stations: as many as the elevations, which check_tracks holds to 2 or more.
         let n = stations.len();
         let start = stations[0];
         let span = stations[n - 1] - start;
         let mean = span / (n - 1) as f64;
-        let uniform = stations
-            .windows(2)
-            .all(|w| ((w[1] - w[0]) - mean).abs() <= UNIFORM_TOLERANCE * mean);
+        // One branch-free pass (the compiler vectorises it) for what the stations must be and
+        // whether their spacing is uniform; the loop naming the refusal runs only when one is due.
+        let (valid, uniform) = station_pass(stations, mean);
+        if !valid {
+            refuse_stations(stations)?;
+        }
+        if let Some(dx) = spacing_m {
+            positive("profile.spacing_m", dx)?;
+        }
         let requested_differs =
             spacing_m.is_some_and(|dx| (dx - mean).abs() > UNIFORM_TOLERANCE * mean);
         if uniform && !requested_differs {
             check_spacing(mean, "the stations' spacing")?;
-            return Ok(Self::build(tracks, mean, start, units, false)?);
+            return Ok(Self::build_checked(tracks, mean, start, units, false)?);
         }
         let median = median_spacing(stations);
         let dx = spacing_m.unwrap_or(median);
@@ -323,14 +322,17 @@ fn check_tracks(tracks: &[Vec<f64>]) -> Result<(), InvalidInput> {
         ));
     }
     for (t, z) in tracks.iter().enumerate() {
-        let name = if tracks.len() == 1 {
-            "profile.elevations".to_string()
-        } else {
-            format!("profile.tracks[{t}]")
+        // Named only for a refusal.
+        let name = || {
+            if tracks.len() == 1 {
+                "profile.elevations".to_string()
+            } else {
+                format!("profile.tracks[{t}]")
+            }
         };
         if z.len() != first.len() {
             return Err(InvalidInput::new(
-                name,
+                name(),
                 format!("{} samples", z.len()),
                 format!(
                     "every track needs the same number of samples ({})",
@@ -338,8 +340,58 @@ fn check_tracks(tracks: &[Vec<f64>]) -> Result<(), InvalidInput> {
                 ),
             ));
         }
-        if let Some(i) = z.iter().position(|&v| !is_coordinate(v)) {
-            check_coordinate(&format!("{name}[{i}]"), z[i])?;
+        if !all_coordinates(z) {
+            if let Some(i) = z.iter().position(|&v| !is_coordinate(v)) {
+                check_coordinate(&format!("{}[{i}]", name()), z[i])?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether every value [`is_coordinate`], without a branch a value: `v.abs() <= 1e9` is false
+/// for NaN and for the infinities, so it is `is_coordinate` itself, and the fold over blocks
+/// vectorises where `position` stops at each value.
+fn all_coordinates(z: &[f64]) -> bool {
+    z.chunks(64).all(|block| {
+        block
+            .iter()
+            .fold(true, |ok, &v| ok & (v.abs() <= MAX_ABS_COORDINATE))
+    })
+}
+
+/// For `n >= 2` stations: whether every one is a coordinate and each is past the one before it
+/// (`valid`), and whether every spacing is within [`UNIFORM_TOLERANCE`] of `mean` (`uniform`,
+/// meaningful only when valid). One pass, branch-free, as [`all_coordinates`].
+fn station_pass(stations: &[f64], mean: f64) -> (bool, bool) {
+    let tolerance = UNIFORM_TOLERANCE * mean;
+    let mut valid = stations[0].abs() <= MAX_ABS_COORDINATE;
+    let mut uniform = true;
+    for (&a, &b) in stations.iter().zip(&stations[1..]) {
+        valid &= (b.abs() <= MAX_ABS_COORDINATE) & (b > a);
+        uniform &= ((b - a) - mean).abs() <= tolerance;
+    }
+    (valid, uniform)
+}
+
+/// The refusal of the first station that is not a coordinate or not past the one before it
+/// (`Ok` when there is none, which [`station_pass`] has then told).
+fn refuse_stations(stations: &[f64]) -> Result<(), InvalidInput> {
+    for (i, &s) in stations.iter().enumerate() {
+        // The field is named only for a refusal: formatted for every station, it was 2 M
+        // strings made and dropped, nearly half of `ridespec analyze` on 2 M samples.
+        if !is_coordinate(s) {
+            check_coordinate(&format!("profile.stations_m[{i}]"), s)?;
+        }
+        if i > 0 && s <= stations[i - 1] {
+            return Err(InvalidInput::new(
+                format!("profile.stations_m[{i}]"),
+                s,
+                format!(
+                    "stations must increase strictly (previous {})",
+                    stations[i - 1]
+                ),
+            ));
         }
     }
     Ok(())
