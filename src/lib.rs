@@ -11,6 +11,7 @@ pub mod close;
 pub mod formats;
 pub mod geo;
 pub mod http;
+pub mod json_out;
 pub mod output;
 pub mod request;
 pub mod spectral;

@@ -260,8 +260,8 @@ impl Serialize for Sections<'_> {
 /// A serialisation error (not expected: every field of the report serialises).
 pub fn to_json(report: &Report, include: &Include) -> Result<Vec<u8>, serde_json::Error> {
     match include {
-        Include::Full => serde_json::to_vec(report),
-        Include::Summary => serde_json::to_vec(&summary(report)),
-        Include::Sections(names) => serde_json::to_vec(&Sections { report, names }),
+        Include::Full => crate::json_out::to_vec(report),
+        Include::Summary => crate::json_out::to_vec(&summary(report)),
+        Include::Sections(names) => crate::json_out::to_vec(&Sections { report, names }),
     }
 }

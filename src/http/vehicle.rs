@@ -66,7 +66,7 @@ pub async fn modes(
         .run(&admission, move || -> Result<Encoded, AppError> {
             let modes = modal_table(&vehicle.system())?;
             let vehicle = vehicle.parameters();
-            let body = serde_json::to_vec(&ModesResponse { vehicle, modes })
+            let body = crate::json_out::to_vec(&ModesResponse { vehicle, modes })
                 .map_err(|e| AppError::Internal(e.to_string()))?;
             Encoded::new(coding, body)
         })
@@ -111,7 +111,7 @@ pub async fn response(
                 .as_ref()
                 .map(|r| sweep::rows(&model, &road, r.speeds(), &comfort));
             let vehicle = vehicle.parameters();
-            let body = serde_json::to_vec(&VehicleResponse {
+            let body = crate::json_out::to_vec(&VehicleResponse {
                 vehicle,
                 responses,
                 speed_sweep,

@@ -140,8 +140,8 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
                     VibrationBody::Json(&bytes)
                 };
                 let report = vibration(form, &query)?;
-                let body =
-                    serde_json::to_vec(&report).map_err(|e| AppError::Internal(e.to_string()))?;
+                let body = crate::json_out::to_vec(&report)
+                    .map_err(|e| AppError::Internal(e.to_string()))?;
                 super::compress::Encoded::new(coding, body)
             },
         )
