@@ -31,6 +31,28 @@ fn zstd(body: &[u8], level: i32) -> Vec<u8> {
     zstd::bulk::compress(body, level).unwrap()
 }
 
+/// zstd with its context made once and kept for every compression (as the service does, one
+/// a worker thread), and its literals Huffman-coded whatever the level: zstd's fast (negative)
+/// levels otherwise store them as they are, and the report's digits are mostly literals.
+fn zstd_huffman(body: &[u8], level: i32) -> Vec<u8> {
+    use std::cell::RefCell;
+    use zstd::zstd_safe::{CParameter, ParamSwitch};
+    thread_local! {
+        static CONTEXTS: RefCell<Vec<(i32, zstd::bulk::Compressor<'static>)>> =
+            const { RefCell::new(Vec::new()) };
+    }
+    CONTEXTS.with_borrow_mut(|contexts| {
+        if !contexts.iter().any(|(l, _)| *l == level) {
+            let mut c = zstd::bulk::Compressor::new(level).unwrap();
+            c.set_parameter(CParameter::LiteralCompressionMode(ParamSwitch::Enable))
+                .unwrap();
+            contexts.push((level, c));
+        }
+        let (_, c) = contexts.iter_mut().find(|(l, _)| *l == level).unwrap();
+        c.compress(body).unwrap()
+    })
+}
+
 /// CPU time this thread has run (Linux: the first field of /proc/thread-self/schedstat, in ns):
 /// CPU, not wall time, so that other work on the machine preempting this thread does not count.
 fn thread_cpu() -> Duration {
@@ -68,13 +90,24 @@ fn main() {
             .to_string_lossy()
             .into_owned();
         println!("| {name} | identity | - | {} | 1.00 | 0 | - |", body.len());
-        type Codec<'a> = (&'a str, Vec<u32>, &'a dyn Fn(&[u8], u32) -> Vec<u8>);
-        let codecs: [Codec; 3] = [
-            ("zstd", vec![1, 2, 3, 4, 6, 9, 12, 19], &|b, l| {
-                zstd(b, l as i32)
+        type Codec<'a> = (&'a str, Vec<i32>, &'a dyn Fn(&[u8], i32) -> Vec<u8>);
+        // zstd's negative levels are its fast ones (`--fast=N`): shorter match searches, and
+        // literals left uncompressed when Huffman coding them does not pay.
+        let codecs: [Codec; 4] = [
+            (
+                "zstd",
+                vec![-7, -5, -4, -3, -2, -1, 1, 2, 3, 4, 6, 9, 12, 19],
+                &zstd,
+            ),
+            (
+                "zstd, Huffman literals, context kept",
+                vec![-30, -20, -15, -10, -7, -5, -3, -1, 1, 2],
+                &zstd_huffman,
+            ),
+            ("br", vec![0, 1, 2, 3, 4, 5, 6, 9, 11], &|b, l| {
+                brotli(b, l as u32)
             }),
-            ("br", vec![0, 1, 2, 3, 4, 5, 6, 9, 11], &brotli),
-            ("gzip", vec![1, 2, 3, 4, 6, 9], &gzip),
+            ("gzip", vec![1, 2, 3, 4, 6, 9], &|b, l| gzip(b, l as u32)),
         ];
         for (coding, levels, f) in codecs {
             for level in levels {

@@ -32,6 +32,7 @@ use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use http_body_util::BodyExt;
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::convert::Infallible;
 use std::io::Write;
@@ -41,8 +42,13 @@ use std::sync::{Arc, Mutex};
 /// would cost more than the bytes saved (problem documents, summaries, health).
 pub const MIN_COMPRESS_BYTES: usize = 1024;
 
-/// zstd's level (1..=22). See docs/compression.md for the measurement behind each level.
-pub const ZSTD_LEVEL: i32 = 1;
+/// zstd's level (its fast levels are negative). See docs/compression.md for the measurement
+/// behind each level.
+pub const ZSTD_LEVEL: i32 = -7;
+
+/// Whether zstd Huffman-codes the literals whatever the level (its fast levels otherwise leave
+/// them as they are, and a report is mostly literals: digits).
+pub const ZSTD_HUFFMAN_LITERALS: bool = true;
 
 /// Brotli's quality (0..=11).
 pub const BROTLI_QUALITY: u32 = 1;
@@ -179,7 +185,7 @@ impl<S: Send + Sync> FromRequestParts<S> for AcceptEncoding {
 pub fn compress(coding: Coding, body: &[u8]) -> std::io::Result<Vec<u8>> {
     match coding {
         Coding::Identity => Ok(body.to_vec()),
-        Coding::Zstd => zstd::bulk::compress(body, ZSTD_LEVEL),
+        Coding::Zstd => zstd_compress(body),
         Coding::Br => {
             let mut out = Vec::with_capacity(body.len() / 4);
             {
@@ -203,6 +209,34 @@ pub fn compress(coding: Coding, body: &[u8]) -> std::io::Result<Vec<u8>> {
             e.finish()
         }
     }
+}
+
+thread_local! {
+    /// This thread's zstd context, made at its first answer and kept: `zstd::bulk::compress`
+    /// allocated and cleared one (its match tables) for every answer.
+    static ZSTD_CONTEXT: RefCell<Option<zstd::bulk::Compressor<'static>>> =
+        const { RefCell::new(None) };
+}
+
+/// `body` as one zstd frame at [`ZSTD_LEVEL`], literals Huffman-coded as
+/// [`ZSTD_HUFFMAN_LITERALS`] says, on this thread's context.
+fn zstd_compress(body: &[u8]) -> std::io::Result<Vec<u8>> {
+    ZSTD_CONTEXT.with_borrow_mut(|context| {
+        let context = match context {
+            Some(c) => c,
+            None => context.insert(zstd_context()?),
+        };
+        context.compress(body)
+    })
+}
+
+fn zstd_context() -> std::io::Result<zstd::bulk::Compressor<'static>> {
+    use zstd::zstd_safe::{CParameter, ParamSwitch};
+    let mut c = zstd::bulk::Compressor::new(ZSTD_LEVEL)?;
+    if ZSTD_HUFFMAN_LITERALS {
+        c.set_parameter(CParameter::LiteralCompressionMode(ParamSwitch::Enable))?;
+    }
+    Ok(c)
 }
 
 /// An answer's body in the coding it goes out in.
