@@ -31,10 +31,13 @@ thread_local! {
 /// What `serde_json::to_vec` refuses (a map with keys that are not strings).
 pub fn to_vec<T: Serialize + ?Sized>(value: &T) -> Result<Vec<u8>, serde_json::Error> {
     let start = LAST_LEN.get().clamp(MIN_START_BYTES, MAX_START_BYTES);
-    let mut buf = Buf(Vec::with_capacity(start + start / 16));
-    serde_json::to_writer(&mut buf, value)?;
-    LAST_LEN.set(buf.0.len());
-    Ok(buf.0)
+    // The serializer owns the buffer (not `&mut Buf`): through `&mut W` every write went
+    // through std's forwarding `write_all`, not inlined (2.6 % of a request in perf).
+    let mut serializer = serde_json::Serializer::new(Buf(Vec::with_capacity(start + start / 16)));
+    value.serialize(&mut serializer)?;
+    let buf = serializer.into_inner().0;
+    LAST_LEN.set(buf.len());
+    Ok(buf)
 }
 
 /// A `Vec<u8>` taking short writes with inlined moves (see the module's documentation).
