@@ -3,7 +3,7 @@
 //!
 //! * [`negotiate`] reads the client's `Accept-Encoding` (RFC 9110 §12.5.3, q-values §12.4.2) and
 //!   picks zstd, br or gzip by its q-values, zstd before br before gzip where they are equal
-//!   (smaller and cheaper to make at the levels below, see docs/compression.md); `identity` when
+//!   (a third of br's CPU for 3 % more bytes at the levels below, see docs/compression.md); `identity` when
 //!   the header is absent or empty, when the client prefers `identity` by its q-value, or when no
 //!   coding it accepts is one of these three. RFC 9110 lets a server answer without coding even
 //!   when `identity;q=0` (or `*;q=0`) refuses it and nothing else is acceptable, and that is what
