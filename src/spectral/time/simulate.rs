@@ -461,51 +461,76 @@ pub fn dot(row: &[f64], v: &[f64]) -> f64 {
     row.iter().zip(v).map(|(a, b)| a * b).sum()
 }
 
-/// One step x <- Phi x + Gk u_k + Gn u_{k+1}, on dense row-major copies of the matrices (a tight
-/// loop the compiler vectorises; nalgebra's general product allocates).
+/// One step x <- Phi x + Gk u_k + Gn u_{k+1} on a dense column-major copy of [Phi | Gk | Gn]:
+/// x' accumulates column j times the j-th entry of [x; u_k; u_{k+1}], so the inner loop runs
+/// over the states (contiguous, vectorised) and each x'_i is still summed over j in order, as a
+/// row's dot product would be. The state counts of the models the service has (the half-car's
+/// 8, and 14 to 26 on 2 to 5 axles) get a loop of their own length the compiler unrolls;
+/// nalgebra's general product allocates.
 struct Stepper {
     ns: usize,
-    nw: usize,
-    /// Row-major [Phi | Gk | Gn], ns x (ns + 2 nw).
-    m: Vec<f64>,
+    /// Column-major [Phi | Gk | Gn]: column j at j ns .. (j + 1) ns.
+    columns: Vec<f64>,
     next_input: Vec<f64>,
-    scratch: Vec<f64>,
 }
 
 impl Stepper {
     fn new(d: &Discrete) -> Self {
         let (ns, nw) = (2 * d.n, d.wheels);
         let cols = ns + 2 * nw;
-        let mut m = vec![0.0; ns * cols];
+        let mut columns = vec![0.0; ns * cols];
         for i in 0..ns {
             for j in 0..ns {
-                m[i * cols + j] = d.phi[(i, j)];
+                columns[j * ns + i] = d.phi[(i, j)];
             }
             for w in 0..nw {
-                m[i * cols + ns + w] = d.gamma_k[(i, w)];
-                m[i * cols + ns + nw + w] = d.gamma_next[(i, w)];
+                columns[(ns + w) * ns + i] = d.gamma_k[(i, w)];
+                columns[(ns + nw + w) * ns + i] = d.gamma_next[(i, w)];
             }
         }
         Self {
             ns,
-            nw,
-            m,
+            columns,
             next_input: vec![0.0; nw],
-            scratch: vec![0.0; cols],
         }
     }
 
     #[inline]
     fn step(&mut self, x: &mut [f64], u: &[f64]) {
-        let (ns, nw) = (self.ns, self.nw);
-        let cols = ns + 2 * nw;
-        self.scratch[..ns].copy_from_slice(x);
-        self.scratch[ns..ns + nw].copy_from_slice(u);
-        self.scratch[ns + nw..].copy_from_slice(&self.next_input);
-        for (i, xi) in x.iter_mut().enumerate() {
-            let row = &self.m[i * cols..(i + 1) * cols];
-            *xi = row.iter().zip(&self.scratch).map(|(a, b)| a * b).sum();
+        match self.ns {
+            8 => self.step_fixed::<8>(x, u),
+            14 => self.step_fixed::<14>(x, u),
+            18 => self.step_fixed::<18>(x, u),
+            22 => self.step_fixed::<22>(x, u),
+            26 => self.step_fixed::<26>(x, u),
+            _ => self.step_any(x, u),
         }
+    }
+
+    #[inline(always)]
+    fn step_fixed<const NS: usize>(&self, x: &mut [f64], u: &[f64]) {
+        let x: &mut [f64; NS] = x.try_into().expect("NS states");
+        let mut acc = [0.0f64; NS];
+        let inputs = x.iter().chain(u).chain(&self.next_input);
+        for (column, &s) in self.columns.chunks_exact(NS).zip(inputs) {
+            let column: &[f64; NS] = column.try_into().expect("a column of NS");
+            for (a, c) in acc.iter_mut().zip(column) {
+                *a += c * s;
+            }
+        }
+        *x = acc;
+    }
+
+    fn step_any(&self, x: &mut [f64], u: &[f64]) {
+        let ns = self.ns;
+        let mut acc = vec![0.0f64; ns];
+        let inputs = x.iter().chain(u).chain(&self.next_input);
+        for (column, &s) in self.columns.chunks_exact(ns).zip(inputs) {
+            for (a, c) in acc.iter_mut().zip(column) {
+                *a += c * s;
+            }
+        }
+        x.copy_from_slice(&acc);
     }
 }
 
