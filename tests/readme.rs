@@ -17,6 +17,9 @@ use ridespec::spectral::response::{
     MIN_FREQUENCY_HZ, MIN_SPEED_KMH,
 };
 use ridespec::spectral::sweep::MAX_SWEEP_SPEEDS;
+use ridespec::spectral::time::drive::{
+    MAX_SERIES_POINTS, MAX_TIME_SAMPLES, MIN_SAMPLE_RATE_HZ as MIN_RUN_RATE_HZ,
+};
 
 /// The most lines README.md may have: a newcomer reads it in one sitting.
 const README_MAX_LINES: usize = 200;
@@ -175,6 +178,9 @@ fn the_limits_table_states_the_checked_bounds() {
         ),
         format!(
             "| model road | G_d(n0) above 0 and at most {MAX_GD_N0_M3} m^3; waviness above 0 and at most {MAX_WAVINESS} | |"
+        ),
+        format!(
+            "| time domain | at most {MAX_TIME_SAMPLES} simulated samples per request over the listed speeds (one a profile sample, more below {MIN_RUN_RATE_HZ} samples/s); a series of at most {MAX_SERIES_POINTS} points per speed, step above 0 and at most 1e6 m | |"
         ),
     ];
     for row in rows {
