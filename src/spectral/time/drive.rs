@@ -24,7 +24,7 @@
 //! model's, not a wheel's in flight).
 
 use super::metrics::{Accumulator, Figures};
-use super::simulate::{dot, LinearModel, Output};
+use super::simulate::{LinearModel, Output};
 use super::weighting::{Filter, WeightingName};
 use crate::spectral::ride::Seat;
 use crate::spectral::vehicle::{System, Track};
@@ -352,19 +352,40 @@ impl Peaks {
     }
 }
 
+/// An output's row over the sample vector with its zeros left out (a tyre force has 4 terms of
+/// 20, the half-car's body accelerations 8): the same sum in the same order as the dense row's.
+struct Sparse(Vec<(usize, f64)>);
+
+impl Sparse {
+    fn of(row: &[f64]) -> Self {
+        Self(
+            row.iter()
+                .enumerate()
+                .filter(|&(_, &c)| c != 0.0)
+                .map(|(i, &c)| (i, c))
+                .collect(),
+        )
+    }
+
+    #[inline]
+    fn dot(&self, v: &[f64]) -> f64 {
+        self.0.iter().map(|&(i, c)| c * v[i]).sum()
+    }
+}
+
 /// One weighted output: its filter, figures and peaks.
 struct Weighted {
-    row: Vec<f64>,
+    row: Sparse,
     filter: Filter,
     figures: Accumulator,
     peaks: Peaks,
 }
 
 impl Weighted {
-    fn new(row: Vec<f64>, filter: Filter, dt: f64) -> Self {
+    fn new(row: &[f64], filter: Filter, dt: f64) -> Self {
         let half = (PEAK_HALF_WINDOW_S / dt).round() as usize;
         Self {
-            row,
+            row: Sparse::of(row),
             filter,
             figures: Accumulator::new(dt),
             peaks: Peaks::new(half.max(1)),
@@ -373,7 +394,7 @@ impl Weighted {
 
     #[inline]
     fn push(&mut self, v: &[f64]) -> f64 {
-        let a = self.filter.step(dot(&self.row, v));
+        let a = self.filter.step(self.row.dot(v));
         self.figures.push(a);
         self.peaks.push(a);
         a
@@ -382,7 +403,7 @@ impl Weighted {
 
 /// A wheel's total force, its extremes and its runs <= 0.
 struct WheelForce {
-    row: Vec<f64>,
+    row: Sparse,
     static_load_n: f64,
     /// The wheel's station at sample 0 and per sample (m).
     start_m: f64,
@@ -399,7 +420,7 @@ struct WheelForce {
 impl WheelForce {
     #[inline]
     fn push(&mut self, k: usize, v: &[f64]) -> f64 {
-        let f = self.static_load_n + dot(&self.row, v);
+        let f = self.static_load_n + self.row.dot(v);
         self.min = self.min.min(f);
         self.max = self.max.max(f);
         if f <= 0.0 {
@@ -483,6 +504,20 @@ pub struct TimeRoad<'a> {
     pub start_m: f64,
 }
 
+/// The elevation of `z` at position `p` (in samples), linear between samples, relative to the
+/// first, and the first before the profile (a level lead-in).
+#[inline]
+fn elevation(z: &[f64], p: f64) -> f64 {
+    if p <= 0.0 {
+        return 0.0;
+    }
+    let i = p as usize;
+    let f = p - i as f64;
+    let now = z[i];
+    let next = z[(i + 1).min(z.len() - 1)];
+    now + f * (next - now) - z[0]
+}
+
 /// The vehicle `system` driven along `road` at `speed_kmh` with the seat at `seat`: the figures,
 /// and the warning of the weighting (the 100 Hz band limit left out at 200 samples per second or
 /// fewer), if any.
@@ -519,10 +554,10 @@ pub fn drive(
     if let Some(r) = &roll_row {
         axpy(&mut seat_row, seat.y_m, r);
     }
-    let mut seat_w = Weighted::new(seat_row, wk, dt);
-    let mut pitch_w = Weighted::new(pitch_row, we()?, dt);
+    let mut seat_w = Weighted::new(&seat_row, wk, dt);
+    let mut pitch_w = Weighted::new(&pitch_row, we()?, dt);
     let mut roll_w = match roll_row {
-        Some(r) => Some(Weighted::new(r, we()?, dt)),
+        Some(r) => Some(Weighted::new(&r, we()?, dt)),
         None => None,
     };
     let mut wheels: Vec<WheelForce> = system
@@ -530,7 +565,7 @@ pub fn drive(
         .iter()
         .enumerate()
         .map(|(w, wheel)| WheelForce {
-            row: row(Output::TyreForce(w)),
+            row: Sparse::of(&row(Output::TyreForce(w))),
             static_load_n: wheel.static_load_n,
             start_m: road.start_m - wheel.behind_front_m,
             spacing_m: dx_run,
@@ -556,15 +591,7 @@ pub fn drive(
     let input = |k: usize, u: &mut [f64]| {
         let front = k as f64 * per;
         for (slot, &(z, shift)) in u.iter_mut().zip(&paths) {
-            let p = front - shift;
-            *slot = if p <= 0.0 {
-                0.0
-            } else {
-                let i = p.floor() as usize;
-                let f = p - i as f64;
-                let next = z[(i + 1).min(samples - 1)];
-                z[i] + f * (next - z[i]) - z[0]
-            };
+            *slot = elevation(z, front - shift);
         }
     };
     let every = options
