@@ -13,7 +13,7 @@
 //! trapezoid integral over the covered grid points (the whole grid on a model road, the measured
 //! PSD's resolved bins times V on a profile: never extrapolated).
 
-use super::coherence;
+use super::coherence::Isotropic;
 use super::comfort::{ComfortFigures, WE, WK};
 use super::psd::{RoadPsd, N0_CPM};
 use super::response::{interpolate_within, resolved_bins, Road, TwoTracks};
@@ -140,6 +140,11 @@ pub struct RoadInput<'a> {
     line_of_wheel: Vec<usize>,
     /// The lateral position of each line (m), for the model road's coherence.
     line_y: Vec<f64>,
+    /// The model road's coherence between lines, where there is more than one line: its order's
+    /// constants, the distinct lateral distances b between lines (m), and for line pair (i, j)
+    /// the index of theirs at `[i * lines + j]`, so that gamma is found once per distinct b and
+    /// point, not per pair.
+    coherence: Option<(Isotropic, Vec<f64>, Vec<usize>)>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -152,11 +157,27 @@ enum InputKind<'a> {
 
 /// The road's spectral matrix at one (speed, frequency), factored: component k has weight
 /// `weight[k]` (m^2/Hz) and coefficient `coef[k][line]` on each line (`None`: exactly 1).
+/// `s` and `l` are the spectral matrix and its factor, scratch kept across the points of one speed
+/// (each point writes the lines x lines corner it reads).
 #[derive(Debug, Clone, Copy)]
 struct Components {
     count: usize,
     weight: [f64; MAX_LINES],
     coef: [[Option<Complex64>; MAX_LINES]; MAX_LINES],
+    s: [[Complex64; MAX_LINES]; MAX_LINES],
+    l: [[Complex64; MAX_LINES]; MAX_LINES],
+}
+
+impl Components {
+    fn new() -> Self {
+        Self {
+            count: 1,
+            weight: [0.0; MAX_LINES],
+            coef: [[None; MAX_LINES]; MAX_LINES],
+            s: [[Complex64::ZERO; MAX_LINES]; MAX_LINES],
+            l: [[Complex64::ZERO; MAX_LINES]; MAX_LINES],
+        }
+    }
 }
 
 impl<'a> RoadInput<'a> {
@@ -197,10 +218,34 @@ impl<'a> RoadInput<'a> {
             }
             _ => (vec![0; wheels], vec![0.0]),
         };
+        let coherence = match kind {
+            InputKind::Model { waviness, .. } if line_y.len() > 1 => {
+                let lines = line_y.len();
+                let mut distances: Vec<f64> = Vec::new();
+                let mut index = Vec::with_capacity(lines * lines);
+                for yi in &line_y {
+                    for yj in &line_y {
+                        let b: f64 = (yi - yj).abs();
+                        index.push(
+                            match distances.iter().position(|d| d.to_bits() == b.to_bits()) {
+                                Some(k) => k,
+                                None => {
+                                    distances.push(b);
+                                    distances.len() - 1
+                                }
+                            },
+                        );
+                    }
+                }
+                Some((Isotropic::new(0.5 * waviness), distances, index))
+            }
+            _ => None,
+        };
         Self {
             kind,
             line_of_wheel,
             line_y,
+            coherence,
         }
     }
 
@@ -224,15 +269,19 @@ impl<'a> RoadInput<'a> {
                     c.weight[0] = su;
                     return Some(su);
                 }
-                let nu = 0.5 * waviness;
-                let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
-                for (row, yi) in s.iter_mut().zip(&self.line_y) {
-                    for (cell, yj) in row.iter_mut().zip(&self.line_y) {
-                        let b = (yi - yj).abs();
-                        *cell = Complex64::from(su * coherence::isotropic(nu, 2.0 * PI * n * b));
+                let Some((gamma, distances, index)) = &self.coherence else {
+                    unreachable!("a model road on more than one line has its coherence")
+                };
+                let mut g = [0.0; MAX_LINES * MAX_LINES];
+                for (g, b) in g.iter_mut().zip(distances) {
+                    *g = gamma.at(2.0 * PI * n * b);
+                }
+                for (i, row) in c.s.iter_mut().enumerate().take(lines) {
+                    for (j, cell) in row.iter_mut().enumerate().take(lines) {
+                        *cell = Complex64::from(su * g[index[i * lines + j]]);
                     }
                 }
-                ldl(&s, lines, c);
+                ldl(lines, c);
                 Some(su)
             }
             InputKind::Measured(psd, bins) => {
@@ -244,15 +293,11 @@ impl<'a> RoadInput<'a> {
                 let (gl, gr, coh) = t.at(bins?, n)?;
                 let (gl, gr) = (gl / speed_mps, gr / speed_mps);
                 let cross = coh * (gl * gr).sqrt();
-                let s = {
-                    let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
-                    s[0][0] = gl.into();
-                    s[1][1] = gr.into();
-                    s[0][1] = cross;
-                    s[1][0] = cross.conj();
-                    s
-                };
-                ldl(&s, 2, c);
+                c.s[0][0] = gl.into();
+                c.s[1][1] = gr.into();
+                c.s[0][1] = cross;
+                c.s[1][0] = cross.conj();
+                ldl(2, c);
                 Some(0.5 * (gl + gr))
             }
         }
@@ -262,8 +307,14 @@ impl<'a> RoadInput<'a> {
 /// S = L D L^H over `lines` lines (S Hermitian, positive semi-definite): component k is column k
 /// of L (unit on its own line, `None` there) with weight D_k. A pivot that rounding takes to zero
 /// or below (a line fully coherent with the lines before it) is a component of weight 0.
-fn ldl(s: &[[Complex64; MAX_LINES]; MAX_LINES], lines: usize, c: &mut Components) {
-    let mut l = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
+fn ldl(lines: usize, c: &mut Components) {
+    let Components {
+        count,
+        weight,
+        coef,
+        s,
+        l,
+    } = c;
     let mut d = [0.0f64; MAX_LINES];
     for j in 0..lines {
         let mut dj = s[j][j].re;
@@ -285,10 +336,10 @@ fn ldl(s: &[[Complex64; MAX_LINES]; MAX_LINES], lines: usize, c: &mut Components
             l[i][j] = x / d[j];
         }
     }
-    c.count = lines;
+    *count = lines;
     for k in 0..lines {
-        c.weight[k] = d[k];
-        for (line, coef) in c.coef[k].iter_mut().enumerate().take(lines) {
+        weight[k] = d[k];
+        for (line, coef) in coef[k].iter_mut().enumerate().take(lines) {
             *coef = match line.cmp(&k) {
                 std::cmp::Ordering::Less => Some(Complex64::ZERO),
                 std::cmp::Ordering::Equal => None,
@@ -369,11 +420,7 @@ pub fn speed_figures(
     let mut inputs: Vec<Option<Complex64>> = vec![None; wheels];
     let mut r = vec![Complex64::ZERO; n];
     let mut in_phase = vec![Complex64::ZERO; n];
-    let mut comps = Components {
-        count: 1,
-        weight: [0.0; MAX_LINES],
-        coef: [[None; MAX_LINES]; MAX_LINES],
-    };
+    let mut comps = Components::new();
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
