@@ -209,6 +209,47 @@ pub(crate) fn interpolate_bins(
     Some((log_log(n, (n0, g0), (n1, g1)), j))
 }
 
+/// The natural logs of `xs` over the bins `first..=last`, for reading a PSD at many spatial
+/// frequencies with [`interpolate_logged`] (the logs a read would take, taken once).
+pub(crate) fn logs_within(xs: &[f64], (first, last): (usize, usize)) -> Vec<f64> {
+    xs[first..=last].iter().map(|x| x.ln()).collect()
+}
+
+/// The lower bin of the two around `n` among `first..=last` of `freqs` (uniform bins from 0);
+/// `None` outside them.
+pub(crate) fn bin_below(freqs: &[f64], (first, last): (usize, usize), n: f64) -> Option<usize> {
+    if !(n >= freqs[first] && n <= freqs[last]) {
+        return None;
+    }
+    let df = freqs[1] - freqs[0];
+    Some(((n / df).floor() as usize).clamp(first, last - 1))
+}
+
+/// [`interpolate_bins`]'s value between bins `j` and `j + 1` of `freqs`, with `ln_n` = ln(n) and
+/// the logs of the bins and values from [`logs_within`] over bins from `first`: the same
+/// arithmetic on the same logs, so the same bits.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn interpolate_logged(
+    freqs: &[f64],
+    values: &[f64],
+    ln_freqs: &[f64],
+    ln_values: &[f64],
+    first: usize,
+    j: usize,
+    n: f64,
+    ln_n: f64,
+) -> f64 {
+    let (n0, n1, g0, g1) = (freqs[j], freqs[j + 1], values[j], values[j + 1]);
+    if g0 > 0.0 && g1 > 0.0 {
+        let (a0, a1) = (ln_freqs[j - first], ln_freqs[j + 1 - first]);
+        let (b0, b1) = (ln_values[j - first], ln_values[j + 1 - first]);
+        let t = (ln_n - a0) / (a1 - a0);
+        (b0 + t * (b1 - b0)).exp()
+    } else {
+        g0 + (n - n0) / (n1 - n0) * (g1 - g0)
+    }
+}
+
 /// `g` at `n` on the straight line through two points in log-log axes (a power law between
 /// them); linear where a value is zero. Differences of logs, not logs of ratios: `g1 / g0`
 /// overflows when `g0` is subnormal.

@@ -16,7 +16,7 @@
 use super::coherence::Isotropic;
 use super::comfort::{ComfortFigures, WE, WK};
 use super::psd::{RoadPsd, N0_CPM};
-use super::response::{interpolate_within, resolved_bins, Road, TwoTracks};
+use super::response::{bin_below, interpolate_logged, logs_within, resolved_bins, Road, TwoTracks};
 use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
 use super::vehicle::{Kind, System, Track};
 use nalgebra::DMatrix;
@@ -145,6 +145,10 @@ pub struct RoadInput<'a> {
     /// the index of theirs at `[i * lines + j]`, so that gamma is found once per distinct b and
     /// point, not per pair.
     coherence: Option<(Isotropic, Vec<f64>, Vec<usize>)>,
+    /// A measured road's logs over its resolved bins: of the bins' spatial frequencies and of
+    /// each track's PSD (one or two), taken once rather than at every read.
+    ln_bins: Vec<f64>,
+    ln_psd: [Vec<f64>; 2],
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -241,11 +245,27 @@ impl<'a> RoadInput<'a> {
             }
             _ => None,
         };
+        let (ln_bins, ln_psd) = match kind {
+            InputKind::Measured(psd, Some(bins)) => (
+                logs_within(&psd.spatial_frequency_cpm, bins),
+                [logs_within(&psd.gd_m3, bins), Vec::new()],
+            ),
+            InputKind::Pair(t, Some(bins)) => (
+                logs_within(&t.left.spatial_frequency_cpm, bins),
+                [
+                    logs_within(&t.left.gd_m3, bins),
+                    logs_within(&t.right_m3, bins),
+                ],
+            ),
+            _ => (Vec::new(), [Vec::new(), Vec::new()]),
+        };
         Self {
             kind,
             line_of_wheel,
             line_y,
             coherence,
+            ln_bins,
+            ln_psd,
         }
     }
 
@@ -285,12 +305,29 @@ impl<'a> RoadInput<'a> {
                 Some(su)
             }
             InputKind::Measured(psd, bins) => {
-                let su = bins.and_then(|b| interpolate_within(psd, b, n).map(|g| g / speed_mps))?;
+                let bins = bins?;
+                let freqs = &psd.spatial_frequency_cpm;
+                let j = bin_below(freqs, bins, n)?;
+                let at = |values, ln_values| {
+                    let (ln_bins, first) = (&self.ln_bins, bins.0);
+                    interpolate_logged(freqs, values, ln_bins, ln_values, first, j, n, n.ln())
+                };
+                let su = at(&psd.gd_m3, &self.ln_psd[0]) / speed_mps;
                 c.weight[0] = su;
                 Some(su)
             }
             InputKind::Pair(t, bins) => {
-                let (gl, gr, coh) = t.at(bins?, n)?;
+                let bins = bins?;
+                let freqs = &t.left.spatial_frequency_cpm;
+                let j = bin_below(freqs, bins, n)?;
+                let ln_n = n.ln();
+                let at = |values, ln_values| {
+                    let (ln_bins, first) = (&self.ln_bins, bins.0);
+                    interpolate_logged(freqs, values, ln_bins, ln_values, first, j, n, ln_n)
+                };
+                let gl = at(&t.left.gd_m3, &self.ln_psd[0]);
+                let gr = at(&t.right_m3, &self.ln_psd[1]);
+                let coh = t.coherency_at(j, n);
                 let (gl, gr) = (gl / speed_mps, gr / speed_mps);
                 let cross = coh * (gl * gr).sqrt();
                 c.s[0][0] = gl.into();
@@ -358,6 +395,28 @@ fn times(x: Complex64, c: Option<Complex64>) -> Complex64 {
     }
 }
 
+/// sum_i c_i x_i into `out` over the `(c_i, x_i)` of `terms` (`None`: exactly 1, adding no
+/// rounding; an exact zero skipped); zero when every term is.
+fn sum_into<'x>(
+    terms: impl Iterator<Item = (Option<Complex64>, &'x [Complex64])>,
+    out: &mut [Complex64],
+) {
+    let mut started = false;
+    for (c, col) in terms {
+        match (c, started) {
+            (Some(c), _) if c == Complex64::ZERO => continue,
+            (None, false) => out.copy_from_slice(col),
+            (Some(c), false) => out.iter_mut().zip(col).for_each(|(o, x)| *o = c * x),
+            (None, true) => out.iter_mut().zip(col).for_each(|(o, x)| *o += x),
+            (Some(c), true) => out.iter_mut().zip(col).for_each(|(o, x)| *o += c * x),
+        }
+        started = true;
+    }
+    if !started {
+        out.fill(Complex64::ZERO);
+    }
+}
+
 /// Where each integrand sits in the per-point array: three body RMS values, three weighted, then
 /// one tyre force and one travel per wheel.
 struct Layout {
@@ -420,6 +479,7 @@ pub fn speed_figures(
     let mut inputs: Vec<Option<Complex64>> = vec![None; wheels];
     let mut r = vec![Complex64::ZERO; n];
     let mut in_phase = vec![Complex64::ZERO; n];
+    let mut by_line = vec![Complex64::ZERO; road.line_y.len() * n];
     let mut comps = Components::new();
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
@@ -437,21 +497,7 @@ pub fn speed_figures(
         let tyre = &model.tyre[p * wheels..(p + 1) * wheels];
         // The receptance of every DOF to the wheels driven by `inputs`, into `out`.
         let combine = |inputs: &[Option<Complex64>], out: &mut [Complex64]| {
-            let mut started = false;
-            for (w, u) in inputs.iter().enumerate() {
-                let col = &h[w * n..(w + 1) * n];
-                match (*u, started) {
-                    (Some(u), _) if u == Complex64::ZERO => continue,
-                    (None, false) => out.copy_from_slice(col),
-                    (Some(u), false) => out.iter_mut().zip(col).for_each(|(o, c)| *o = u * c),
-                    (None, true) => out.iter_mut().zip(col).for_each(|(o, c)| *o += c),
-                    (Some(u), true) => out.iter_mut().zip(col).for_each(|(o, c)| *o += u * c),
-                }
-                started = true;
-            }
-            if !started {
-                out.fill(Complex64::ZERO);
-            }
+            sum_into(inputs.iter().copied().zip(h.chunks_exact(n)), out)
         };
         let road_here = road.at(speed_mps, f_hz, &mut comps);
         let single_line = road.line_y.len() == 1;
@@ -487,6 +533,14 @@ pub fn speed_figures(
             previous = None;
             continue;
         };
+        // Each line's receptance: the wheels on it driven with their delays, summed once, so
+        // that a component is a combination of lines, not of wheels.
+        if !single_line {
+            for (line, out) in by_line.chunks_exact_mut(n).enumerate() {
+                let on_line = (0..wheels).filter(|&w| road.line_of_wheel[w] == line);
+                sum_into(on_line.map(|w| (phase[w], &h[w * n..(w + 1) * n])), out);
+            }
+        }
         g.fill(0.0);
         for k in 0..comps.count {
             let s = comps.weight[k];
@@ -503,7 +557,8 @@ pub fn speed_figures(
                         (Some(ph), c) => Some(times(ph, c)),
                     };
                 }
-                combine(&inputs, &mut r);
+                let coef = &comps.coef[k][..by_line.len() / n];
+                sum_into(coef.iter().copied().zip(by_line.chunks_exact(n)), &mut r);
                 &r
             };
             let az = response[0] * -w2;

@@ -58,8 +58,13 @@ impl TwoTracks {
         let f = &self.left.spatial_frequency_cpm;
         let (gl, j) = interpolate_bins(f, &self.left.gd_m3, bins, n)?;
         let (gr, _) = interpolate_bins(f, &self.right_m3, bins, n)?;
+        Some((gl, gr, self.coherency_at(j, n)))
+    }
+
+    /// The coherency at `n` between bins `j` and `j + 1`, its real and imaginary parts linearly.
+    pub(crate) fn coherency_at(&self, j: usize, n: f64) -> Complex64 {
+        let f = &self.left.spatial_frequency_cpm;
         let t = (n - f[j]) / (f[j + 1] - f[j]);
-        let c = self.coherency[j] + (self.coherency[j + 1] - self.coherency[j]) * t;
-        Some((gl, gr, c))
+        self.coherency[j] + (self.coherency[j + 1] - self.coherency[j]) * t
     }
 }
