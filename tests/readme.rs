@@ -17,6 +17,9 @@ use ridespec::spectral::response::{
     MIN_FREQUENCY_HZ, MIN_SPEED_KMH,
 };
 use ridespec::spectral::sweep::MAX_SWEEP_SPEEDS;
+use ridespec::spectral::vehicle::axles::{
+    MAX_ANTI_ROLL_N_M_PER_RAD, MAX_AXLES, MAX_TRACK_WIDTH_M, MIN_AXLES,
+};
 
 /// The most lines README.md may have: a newcomer reads it in one sitting.
 const README_MAX_LINES: usize = 200;
@@ -171,6 +174,11 @@ fn the_limits_table_states_the_checked_bounds() {
         ),
         format!(
             "| vehicle | masses and pitch inertia from {MIN_MASS} to {p}; stiffnesses above 0 and at most {p}; dampings from 0 to {p}; CG-to-axle distances above 0 and at most {MAX_LENGTH_M} m | |",
+            p = e(MAX_PARAMETER)
+        ),
+        format!(
+            "| vehicle on axles | {MIN_AXLES} to {MAX_AXLES} axles, strictly front to rear, each within ±{MAX_LENGTH_M} m of the CG; track widths above 0 and at most {MAX_TRACK_WIDTH_M} m; body mass, pitch and roll inertia and unsprung masses from {MIN_MASS} to {p}; stiffnesses above 0 and at most {p}; dampings from 0 to {p}; anti-roll stiffness from 0 to {} N m/rad per axle | |",
+            e(MAX_ANTI_ROLL_N_M_PER_RAD),
             p = e(MAX_PARAMETER)
         ),
         format!(
