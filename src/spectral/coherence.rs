@@ -83,7 +83,9 @@ impl Isotropic {
         // double precision for nu >= 1 (1 - gamma ~ x^2 ln x), and for nu < 1 K_nu(x) ~ x^-nu
         // cannot overflow.
         let x = if nu >= 1.0 { x.max(1e-60) } else { x };
-        (self.scale * x.powf(nu) * self.k(x)).min(1.0)
+        // x^1 is x exactly (IEEE 754 pow), without the call, for the default waviness 2.
+        let x_nu = if nu == 1.0 { x } else { x.powf(nu) };
+        (self.scale * x_nu * self.k(x)).min(1.0)
     }
 
     /// K_nu(x), x > 0: `puruspe::besselik(nu, x).1`, bit for bit (a series or continued
@@ -233,6 +235,7 @@ mod tests {
     #[test]
     fn gamma_is_the_formula_bit_for_bit() {
         for nu in [0.5, 1.0, 1.5, 2.5] {
+            // (nu = 1 skips powf: x^1 must be x.)
             let c = Isotropic::new(nu);
             for x in [1e-70, 1e-3, 0.5, 1.2572, 1.999, 2.0, 7.5, 60.0, 699.0] {
                 let xc = if nu >= 1.0 { f64::max(x, 1e-60) } else { x };
