@@ -1,11 +1,13 @@
--- wrk script for bench/load/throughput.sh: POST the file named by $BODY as text/csv, and print a
+-- wrk script for bench/load/*.sh: POST the file named by $BODY as text/csv, and print a
 -- JSON summary (requests/s, latency percentiles, errors) on the last line.
 local path = os.getenv("BODY") or error("set BODY to the file to POST")
 local f = assert(io.open(path, "rb"))
 wrk.method = "POST"
 wrk.body = f:read("*a")
 f:close()
-wrk.headers["Content-Type"] = "text/csv"
+-- $CONTENT_TYPE, when set and not empty, instead of text/csv (axles_sweep.sh posts JSON).
+local content_type = os.getenv("CONTENT_TYPE")
+wrk.headers["Content-Type"] = (content_type and content_type ~= "") and content_type or "text/csv"
 -- $ACCEPT_ENCODING, when set and not empty, as the request's Accept-Encoding (compressed.sh).
 local accept = os.getenv("ACCEPT_ENCODING")
 if accept and accept ~= "" then
