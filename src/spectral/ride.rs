@@ -161,25 +161,28 @@ enum InputKind<'a> {
 
 /// The road's spectral matrix at one (speed, frequency), factored: component k has weight
 /// `weight[k]` (m^2/Hz) and coefficient `coef[k][line]` on each line (`None`: exactly 1).
-/// `s` and `l` are the spectral matrix and its factor, scratch kept across the points of one speed
-/// (each point writes the lines x lines corner it reads).
-#[derive(Debug, Clone, Copy)]
+/// `s` and `l` are the spectral matrix and its factor (lines x lines, row-major), scratch kept
+/// across the points of one speed: each point writes what it reads.
+#[derive(Debug, Clone)]
 struct Components {
     count: usize,
     weight: [f64; MAX_LINES],
     coef: [[Option<Complex64>; MAX_LINES]; MAX_LINES],
-    s: [[Complex64; MAX_LINES]; MAX_LINES],
-    l: [[Complex64; MAX_LINES]; MAX_LINES],
+    s: Vec<Complex64>,
+    l: Vec<Complex64>,
+    /// The model road's coherence at each distinct lateral distance.
+    gamma: Vec<f64>,
 }
 
 impl Components {
-    fn new() -> Self {
+    fn new(lines: usize) -> Self {
         Self {
             count: 1,
             weight: [0.0; MAX_LINES],
             coef: [[None; MAX_LINES]; MAX_LINES],
-            s: [[Complex64::ZERO; MAX_LINES]; MAX_LINES],
-            l: [[Complex64::ZERO; MAX_LINES]; MAX_LINES],
+            s: vec![Complex64::ZERO; lines * lines],
+            l: vec![Complex64::ZERO; lines * lines],
+            gamma: vec![0.0; lines * lines],
         }
     }
 }
@@ -292,14 +295,11 @@ impl<'a> RoadInput<'a> {
                 let Some((gamma, distances, index)) = &self.coherence else {
                     unreachable!("a model road on more than one line has its coherence")
                 };
-                let mut g = [0.0; MAX_LINES * MAX_LINES];
-                for (g, b) in g.iter_mut().zip(distances) {
+                for (g, b) in c.gamma.iter_mut().zip(distances) {
                     *g = gamma.at(2.0 * PI * n * b);
                 }
-                for (i, row) in c.s.iter_mut().enumerate().take(lines) {
-                    for (j, cell) in row.iter_mut().enumerate().take(lines) {
-                        *cell = Complex64::from(su * g[index[i * lines + j]]);
-                    }
+                for (cell, &k) in c.s.iter_mut().zip(index) {
+                    *cell = Complex64::from(su * c.gamma[k]);
                 }
                 ldl(lines, c);
                 Some(su)
@@ -330,10 +330,10 @@ impl<'a> RoadInput<'a> {
                 let coh = t.coherency_at(j, n);
                 let (gl, gr) = (gl / speed_mps, gr / speed_mps);
                 let cross = coh * (gl * gr).sqrt();
-                c.s[0][0] = gl.into();
-                c.s[1][1] = gr.into();
-                c.s[0][1] = cross;
-                c.s[1][0] = cross.conj();
+                c.s[0] = gl.into();
+                c.s[3] = gr.into();
+                c.s[1] = cross;
+                c.s[2] = cross.conj();
                 ldl(2, c);
                 Some(0.5 * (gl + gr))
             }
@@ -351,26 +351,27 @@ fn ldl(lines: usize, c: &mut Components) {
         coef,
         s,
         l,
+        ..
     } = c;
     let mut d = [0.0f64; MAX_LINES];
     for j in 0..lines {
-        let mut dj = s[j][j].re;
+        let mut dj = s[j * lines + j].re;
         for k in 0..j {
-            dj -= l[j][k].norm_sqr() * d[k];
+            dj -= l[j * lines + k].norm_sqr() * d[k];
         }
-        let tiny = 1e-12 * s[j][j].re.abs();
+        let tiny = 1e-12 * s[j * lines + j].re.abs();
         d[j] = if dj > tiny { dj } else { 0.0 };
-        l[j][j] = Complex64::ONE;
+        l[j * lines + j] = Complex64::ONE;
         for i in j + 1..lines {
             if d[j] == 0.0 {
-                l[i][j] = Complex64::ZERO;
+                l[i * lines + j] = Complex64::ZERO;
                 continue;
             }
-            let mut x = s[i][j];
+            let mut x = s[i * lines + j];
             for k in 0..j {
-                x -= l[i][k] * l[j][k].conj() * d[k];
+                x -= l[i * lines + k] * l[j * lines + k].conj() * d[k];
             }
-            l[i][j] = x / d[j];
+            l[i * lines + j] = x / d[j];
         }
     }
     *count = lines;
@@ -380,7 +381,7 @@ fn ldl(lines: usize, c: &mut Components) {
             *coef = match line.cmp(&k) {
                 std::cmp::Ordering::Less => Some(Complex64::ZERO),
                 std::cmp::Ordering::Equal => None,
-                std::cmp::Ordering::Greater => Some(l[line][k]),
+                std::cmp::Ordering::Greater => Some(l[line * lines + k]),
             };
         }
     }
@@ -480,7 +481,7 @@ pub fn speed_figures(
     let mut r = vec![Complex64::ZERO; n];
     let mut in_phase = vec![Complex64::ZERO; n];
     let mut by_line = vec![Complex64::ZERO; road.line_y.len() * n];
-    let mut comps = Components::new();
+    let mut comps = Components::new(road.line_y.len());
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
