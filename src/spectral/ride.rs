@@ -13,10 +13,10 @@
 //! trapezoid integral over the covered grid points (the whole grid on a model road, the measured
 //! PSD's resolved bins times V on a profile: never extrapolated).
 
-use super::coherence;
+use super::coherence::Isotropic;
 use super::comfort::{ComfortFigures, WE, WK};
 use super::psd::{RoadPsd, N0_CPM};
-use super::response::{interpolate_within, resolved_bins, Road, TwoTracks};
+use super::response::{bin_below, interpolate_logged, logs_within, resolved_bins, Road, TwoTracks};
 use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
 use super::vehicle::{Kind, System, Track};
 use nalgebra::DMatrix;
@@ -140,6 +140,15 @@ pub struct RoadInput<'a> {
     line_of_wheel: Vec<usize>,
     /// The lateral position of each line (m), for the model road's coherence.
     line_y: Vec<f64>,
+    /// The model road's coherence between lines, where there is more than one line: its order's
+    /// constants, the distinct lateral distances b between lines (m), and for line pair (i, j)
+    /// the index of theirs at `[i * lines + j]`, so that gamma is found once per distinct b and
+    /// point, not per pair.
+    coherence: Option<(Isotropic, Vec<f64>, Vec<usize>)>,
+    /// A measured road's logs over its resolved bins: of the bins' spatial frequencies and of
+    /// each track's PSD (one or two), taken once rather than at every read.
+    ln_bins: Vec<f64>,
+    ln_psd: [Vec<f64>; 2],
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -152,11 +161,30 @@ enum InputKind<'a> {
 
 /// The road's spectral matrix at one (speed, frequency), factored: component k has weight
 /// `weight[k]` (m^2/Hz) and coefficient `coef[k][line]` on each line (`None`: exactly 1).
-#[derive(Debug, Clone, Copy)]
+/// `s` and `l` are the spectral matrix and its factor (lines x lines, row-major), scratch kept
+/// across the points of one speed: each point writes what it reads.
+#[derive(Debug, Clone)]
 struct Components {
     count: usize,
     weight: [f64; MAX_LINES],
     coef: [[Option<Complex64>; MAX_LINES]; MAX_LINES],
+    s: Vec<Complex64>,
+    l: Vec<Complex64>,
+    /// The model road's coherence at each distinct lateral distance.
+    gamma: Vec<f64>,
+}
+
+impl Components {
+    fn new(lines: usize) -> Self {
+        Self {
+            count: 1,
+            weight: [0.0; MAX_LINES],
+            coef: [[None; MAX_LINES]; MAX_LINES],
+            s: vec![Complex64::ZERO; lines * lines],
+            l: vec![Complex64::ZERO; lines * lines],
+            gamma: vec![0.0; lines * lines],
+        }
+    }
 }
 
 impl<'a> RoadInput<'a> {
@@ -197,10 +225,50 @@ impl<'a> RoadInput<'a> {
             }
             _ => (vec![0; wheels], vec![0.0]),
         };
+        let coherence = match kind {
+            InputKind::Model { waviness, .. } if line_y.len() > 1 => {
+                let lines = line_y.len();
+                let mut distances: Vec<f64> = Vec::new();
+                let mut index = Vec::with_capacity(lines * lines);
+                for yi in &line_y {
+                    for yj in &line_y {
+                        let b: f64 = (yi - yj).abs();
+                        index.push(
+                            match distances.iter().position(|d| d.to_bits() == b.to_bits()) {
+                                Some(k) => k,
+                                None => {
+                                    distances.push(b);
+                                    distances.len() - 1
+                                }
+                            },
+                        );
+                    }
+                }
+                Some((Isotropic::new(0.5 * waviness), distances, index))
+            }
+            _ => None,
+        };
+        let (ln_bins, ln_psd) = match kind {
+            InputKind::Measured(psd, Some(bins)) => (
+                logs_within(&psd.spatial_frequency_cpm, bins),
+                [logs_within(&psd.gd_m3, bins), Vec::new()],
+            ),
+            InputKind::Pair(t, Some(bins)) => (
+                logs_within(&t.left.spatial_frequency_cpm, bins),
+                [
+                    logs_within(&t.left.gd_m3, bins),
+                    logs_within(&t.right_m3, bins),
+                ],
+            ),
+            _ => (Vec::new(), [Vec::new(), Vec::new()]),
+        };
         Self {
             kind,
             line_of_wheel,
             line_y,
+            coherence,
+            ln_bins,
+            ln_psd,
         }
     }
 
@@ -224,35 +292,49 @@ impl<'a> RoadInput<'a> {
                     c.weight[0] = su;
                     return Some(su);
                 }
-                let nu = 0.5 * waviness;
-                let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
-                for (row, yi) in s.iter_mut().zip(&self.line_y) {
-                    for (cell, yj) in row.iter_mut().zip(&self.line_y) {
-                        let b = (yi - yj).abs();
-                        *cell = Complex64::from(su * coherence::isotropic(nu, 2.0 * PI * n * b));
-                    }
+                let Some((gamma, distances, index)) = &self.coherence else {
+                    unreachable!("a model road on more than one line has its coherence")
+                };
+                for (g, b) in c.gamma.iter_mut().zip(distances) {
+                    *g = gamma.at(2.0 * PI * n * b);
                 }
-                ldl(&s, lines, c);
+                for (cell, &k) in c.s.iter_mut().zip(index) {
+                    *cell = Complex64::from(su * c.gamma[k]);
+                }
+                ldl(lines, c);
                 Some(su)
             }
             InputKind::Measured(psd, bins) => {
-                let su = bins.and_then(|b| interpolate_within(psd, b, n).map(|g| g / speed_mps))?;
+                let bins = bins?;
+                let freqs = &psd.spatial_frequency_cpm;
+                let j = bin_below(freqs, bins, n)?;
+                let at = |values, ln_values| {
+                    let (ln_bins, first) = (&self.ln_bins, bins.0);
+                    interpolate_logged(freqs, values, ln_bins, ln_values, first, j, n, n.ln())
+                };
+                let su = at(&psd.gd_m3, &self.ln_psd[0]) / speed_mps;
                 c.weight[0] = su;
                 Some(su)
             }
             InputKind::Pair(t, bins) => {
-                let (gl, gr, coh) = t.at(bins?, n)?;
+                let bins = bins?;
+                let freqs = &t.left.spatial_frequency_cpm;
+                let j = bin_below(freqs, bins, n)?;
+                let ln_n = n.ln();
+                let at = |values, ln_values| {
+                    let (ln_bins, first) = (&self.ln_bins, bins.0);
+                    interpolate_logged(freqs, values, ln_bins, ln_values, first, j, n, ln_n)
+                };
+                let gl = at(&t.left.gd_m3, &self.ln_psd[0]);
+                let gr = at(&t.right_m3, &self.ln_psd[1]);
+                let coh = t.coherency_at(j, n);
                 let (gl, gr) = (gl / speed_mps, gr / speed_mps);
                 let cross = coh * (gl * gr).sqrt();
-                let s = {
-                    let mut s = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
-                    s[0][0] = gl.into();
-                    s[1][1] = gr.into();
-                    s[0][1] = cross;
-                    s[1][0] = cross.conj();
-                    s
-                };
-                ldl(&s, 2, c);
+                c.s[0] = gl.into();
+                c.s[3] = gr.into();
+                c.s[1] = cross;
+                c.s[2] = cross.conj();
+                ldl(2, c);
                 Some(0.5 * (gl + gr))
             }
         }
@@ -262,37 +344,44 @@ impl<'a> RoadInput<'a> {
 /// S = L D L^H over `lines` lines (S Hermitian, positive semi-definite): component k is column k
 /// of L (unit on its own line, `None` there) with weight D_k. A pivot that rounding takes to zero
 /// or below (a line fully coherent with the lines before it) is a component of weight 0.
-fn ldl(s: &[[Complex64; MAX_LINES]; MAX_LINES], lines: usize, c: &mut Components) {
-    let mut l = [[Complex64::ZERO; MAX_LINES]; MAX_LINES];
+fn ldl(lines: usize, c: &mut Components) {
+    let Components {
+        count,
+        weight,
+        coef,
+        s,
+        l,
+        ..
+    } = c;
     let mut d = [0.0f64; MAX_LINES];
     for j in 0..lines {
-        let mut dj = s[j][j].re;
+        let mut dj = s[j * lines + j].re;
         for k in 0..j {
-            dj -= l[j][k].norm_sqr() * d[k];
+            dj -= l[j * lines + k].norm_sqr() * d[k];
         }
-        let tiny = 1e-12 * s[j][j].re.abs();
+        let tiny = 1e-12 * s[j * lines + j].re.abs();
         d[j] = if dj > tiny { dj } else { 0.0 };
-        l[j][j] = Complex64::ONE;
+        l[j * lines + j] = Complex64::ONE;
         for i in j + 1..lines {
             if d[j] == 0.0 {
-                l[i][j] = Complex64::ZERO;
+                l[i * lines + j] = Complex64::ZERO;
                 continue;
             }
-            let mut x = s[i][j];
+            let mut x = s[i * lines + j];
             for k in 0..j {
-                x -= l[i][k] * l[j][k].conj() * d[k];
+                x -= l[i * lines + k] * l[j * lines + k].conj() * d[k];
             }
-            l[i][j] = x / d[j];
+            l[i * lines + j] = x / d[j];
         }
     }
-    c.count = lines;
+    *count = lines;
     for k in 0..lines {
-        c.weight[k] = d[k];
-        for (line, coef) in c.coef[k].iter_mut().enumerate().take(lines) {
+        weight[k] = d[k];
+        for (line, coef) in coef[k].iter_mut().enumerate().take(lines) {
             *coef = match line.cmp(&k) {
                 std::cmp::Ordering::Less => Some(Complex64::ZERO),
                 std::cmp::Ordering::Equal => None,
-                std::cmp::Ordering::Greater => Some(l[line][k]),
+                std::cmp::Ordering::Greater => Some(l[line * lines + k]),
             };
         }
     }
@@ -304,6 +393,28 @@ fn times(x: Complex64, c: Option<Complex64>) -> Complex64 {
     match c {
         None => x,
         Some(c) => x * c,
+    }
+}
+
+/// sum_i c_i x_i into `out` over the `(c_i, x_i)` of `terms` (`None`: exactly 1, adding no
+/// rounding; an exact zero skipped); zero when every term is.
+fn sum_into<'x>(
+    terms: impl Iterator<Item = (Option<Complex64>, &'x [Complex64])>,
+    out: &mut [Complex64],
+) {
+    let mut started = false;
+    for (c, col) in terms {
+        match (c, started) {
+            (Some(c), _) if c == Complex64::ZERO => continue,
+            (None, false) => out.copy_from_slice(col),
+            (Some(c), false) => out.iter_mut().zip(col).for_each(|(o, x)| *o = c * x),
+            (None, true) => out.iter_mut().zip(col).for_each(|(o, x)| *o += x),
+            (Some(c), true) => out.iter_mut().zip(col).for_each(|(o, x)| *o += c * x),
+        }
+        started = true;
+    }
+    if !started {
+        out.fill(Complex64::ZERO);
     }
 }
 
@@ -369,11 +480,8 @@ pub fn speed_figures(
     let mut inputs: Vec<Option<Complex64>> = vec![None; wheels];
     let mut r = vec![Complex64::ZERO; n];
     let mut in_phase = vec![Complex64::ZERO; n];
-    let mut comps = Components {
-        count: 1,
-        weight: [0.0; MAX_LINES],
-        coef: [[None; MAX_LINES]; MAX_LINES],
-    };
+    let mut by_line = vec![Complex64::ZERO; road.line_y.len() * n];
+    let mut comps = Components::new(road.line_y.len());
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
@@ -390,21 +498,7 @@ pub fn speed_figures(
         let tyre = &model.tyre[p * wheels..(p + 1) * wheels];
         // The receptance of every DOF to the wheels driven by `inputs`, into `out`.
         let combine = |inputs: &[Option<Complex64>], out: &mut [Complex64]| {
-            let mut started = false;
-            for (w, u) in inputs.iter().enumerate() {
-                let col = &h[w * n..(w + 1) * n];
-                match (*u, started) {
-                    (Some(u), _) if u == Complex64::ZERO => continue,
-                    (None, false) => out.copy_from_slice(col),
-                    (Some(u), false) => out.iter_mut().zip(col).for_each(|(o, c)| *o = u * c),
-                    (None, true) => out.iter_mut().zip(col).for_each(|(o, c)| *o += c),
-                    (Some(u), true) => out.iter_mut().zip(col).for_each(|(o, c)| *o += u * c),
-                }
-                started = true;
-            }
-            if !started {
-                out.fill(Complex64::ZERO);
-            }
+            sum_into(inputs.iter().copied().zip(h.chunks_exact(n)), out)
         };
         let road_here = road.at(speed_mps, f_hz, &mut comps);
         let single_line = road.line_y.len() == 1;
@@ -440,6 +534,14 @@ pub fn speed_figures(
             previous = None;
             continue;
         };
+        // Each line's receptance: the wheels on it driven with their delays, summed once, so
+        // that a component is a combination of lines, not of wheels.
+        if !single_line {
+            for (line, out) in by_line.chunks_exact_mut(n).enumerate() {
+                let on_line = (0..wheels).filter(|&w| road.line_of_wheel[w] == line);
+                sum_into(on_line.map(|w| (phase[w], &h[w * n..(w + 1) * n])), out);
+            }
+        }
         g.fill(0.0);
         for k in 0..comps.count {
             let s = comps.weight[k];
@@ -456,7 +558,8 @@ pub fn speed_figures(
                         (Some(ph), c) => Some(times(ph, c)),
                     };
                 }
-                combine(&inputs, &mut r);
+                let coef = &comps.coef[k][..by_line.len() / n];
+                sum_into(coef.iter().copied().zip(by_line.chunks_exact(n)), &mut r);
                 &r
             };
             let az = response[0] * -w2;
