@@ -373,12 +373,21 @@ impl Sparse {
     }
 }
 
-/// One weighted output: its filter, figures and peaks.
+/// Samples handed on to the filters, figures and wheels at a time: the simulation's own chain
+/// (each step needs the last) and the filters' chains (each sample needs the last) are run one
+/// after the other over a block rather than interleaved sample by sample, so that each runs at
+/// the speed of its own dependencies.
+const BLOCK: usize = 1024;
+
+/// One weighted output: its row, filter, figures and peaks, and the block of raw and weighted
+/// values being handed on.
 struct Weighted {
     row: Sparse,
     filter: Filter,
     figures: Accumulator,
     peaks: Peaks,
+    raw: Vec<f64>,
+    weighted: Vec<f64>,
 }
 
 impl Weighted {
@@ -389,21 +398,35 @@ impl Weighted {
             filter,
             figures: Accumulator::new(dt),
             peaks: Peaks::new(half.max(1)),
+            raw: Vec::with_capacity(BLOCK),
+            weighted: Vec::with_capacity(BLOCK),
         }
     }
 
     #[inline]
-    fn push(&mut self, v: &[f64]) -> f64 {
-        let a = self.filter.step(self.row.dot(v));
-        self.figures.push(a);
-        self.peaks.push(a);
-        a
+    fn take(&mut self, v: &[f64]) {
+        self.raw.push(self.row.dot(v));
+    }
+
+    /// The block taken so far through the filter, the figures and the peaks, into `weighted`.
+    fn flush(&mut self) {
+        self.weighted.clear();
+        for &x in &self.raw {
+            self.weighted.push(self.filter.step(x));
+        }
+        for &a in &self.weighted {
+            self.figures.push(a);
+            self.peaks.push(a);
+        }
+        self.raw.clear();
     }
 }
 
 /// A wheel's total force, its extremes and its runs <= 0.
 struct WheelForce {
     row: Sparse,
+    /// The block's total forces.
+    block: Vec<f64>,
     static_load_n: f64,
     /// The wheel's station at sample 0 and per sample (m).
     start_m: f64,
@@ -419,8 +442,19 @@ struct WheelForce {
 
 impl WheelForce {
     #[inline]
-    fn push(&mut self, k: usize, v: &[f64]) -> f64 {
-        let f = self.static_load_n + self.row.dot(v);
+    fn take(&mut self, v: &[f64]) {
+        self.block.push(self.static_load_n + self.row.dot(v));
+    }
+
+    /// The block, its first sample `base`, into the extremes and the intervals.
+    fn flush(&mut self, base: usize) {
+        for i in 0..self.block.len() {
+            self.push(base + i, self.block[i]);
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, k: usize, f: f64) {
         self.min = self.min.min(f);
         self.max = self.max.max(f);
         if f <= 0.0 {
@@ -431,7 +465,6 @@ impl WheelForce {
         } else if let Some(first) = self.open.take() {
             self.close(first, k - 1);
         }
-        f
     }
 
     fn close(&mut self, first: usize, last: usize) {
@@ -566,6 +599,7 @@ pub fn drive(
         .enumerate()
         .map(|(w, wheel)| WheelForce {
             row: Sparse::of(&row(Output::TyreForce(w))),
+            block: Vec::with_capacity(BLOCK),
             static_load_n: wheel.static_load_n,
             start_m: road.start_m - wheel.behind_front_m,
             spacing_m: dx_run,
@@ -614,27 +648,52 @@ pub fn drive(
         Some(every) => vec![Vec::with_capacity((len - 1) / every + 1); system.wheels.len()],
         None => Vec::new(),
     };
-    let mut forces = vec![0.0; wheels.len()];
-    d.run(len, input, |k, v| {
-        let a_seat = seat_w.push(v);
-        let a_pitch = pitch_w.push(v);
-        let a_roll = roll_w.as_mut().map(|r| r.push(v));
-        for (w, f) in wheels.iter_mut().zip(&mut forces) {
-            *f = w.push(k, v);
+    let mut base = 0;
+    let mut flush = |base: usize,
+                     seat_w: &mut Weighted,
+                     pitch_w: &mut Weighted,
+                     roll_w: &mut Option<Weighted>,
+                     wheels: &mut [WheelForce]| {
+        seat_w.flush();
+        pitch_w.flush();
+        if let Some(r) = roll_w.as_mut() {
+            r.flush();
+        }
+        for w in wheels.iter_mut() {
+            w.flush(base);
         }
         if let (Some(s), Some(every)) = (series.as_mut(), every) {
-            if k % every == 0 {
+            let first = base.div_ceil(every) * every;
+            for k in (first..base + seat_w.weighted.len()).step_by(every) {
+                let i = k - base;
                 s.station_m.push(road.start_m + k as f64 * dx_run);
                 s.time_s.push(k as f64 * dt);
-                s.seat_weighted_m_s2.push(a_seat);
-                s.pitch_weighted_rad_s2.push(a_pitch);
-                if let (Some(r), Some(a)) = (s.roll_weighted_rad_s2.as_mut(), a_roll) {
-                    r.push(a);
+                s.seat_weighted_m_s2.push(seat_w.weighted[i]);
+                s.pitch_weighted_rad_s2.push(pitch_w.weighted[i]);
+                if let (Some(r), Some(w)) = (s.roll_weighted_rad_s2.as_mut(), roll_w.as_ref()) {
+                    r.push(w.weighted[i]);
                 }
-                for (series, f) in force_series.iter_mut().zip(&forces) {
-                    series.push(*f);
+                for (series, w) in force_series.iter_mut().zip(wheels.iter()) {
+                    series.push(w.block[i]);
                 }
             }
+        }
+        for w in wheels.iter_mut() {
+            w.block.clear();
+        }
+    };
+    d.run(len, input, |k, v| {
+        seat_w.take(v);
+        pitch_w.take(v);
+        if let Some(r) = roll_w.as_mut() {
+            r.take(v);
+        }
+        for w in wheels.iter_mut() {
+            w.take(v);
+        }
+        if k + 1 - base == BLOCK || k + 1 == len {
+            flush(base, &mut seat_w, &mut pitch_w, &mut roll_w, &mut wheels);
+            base = k + 1;
         }
     });
     let duration_s = (samples - 1) as f64 * road.dx_m / speed_mps;

@@ -463,8 +463,7 @@ pub fn dot(row: &[f64], v: &[f64]) -> f64 {
 
 /// One step x <- Phi x + Gk u_k + Gn u_{k+1} on a dense column-major copy of [Phi | Gk | Gn]:
 /// x' accumulates column j times the j-th entry of [x; u_k; u_{k+1}], so the inner loop runs
-/// over the states (contiguous, vectorised) and each x'_i is still summed over j in order, as a
-/// row's dot product would be. The state counts of the models the service has (the half-car's
+/// over the states (contiguous, vectorised). The state counts of the models the service has (the half-car's
 /// 8, and 14 to 26 on 2 to 5 axles) get a loop of their own length the compiler unrolls;
 /// nalgebra's general product allocates.
 struct Stepper {
@@ -498,27 +497,39 @@ impl Stepper {
     #[inline]
     fn step(&mut self, x: &mut [f64], u: &[f64]) {
         match self.ns {
-            8 => self.step_fixed::<8>(x, u),
-            14 => self.step_fixed::<14>(x, u),
-            18 => self.step_fixed::<18>(x, u),
-            22 => self.step_fixed::<22>(x, u),
-            26 => self.step_fixed::<26>(x, u),
+            8 => self.step_fixed::<8, 12>(x, u),
+            14 => self.step_fixed::<14, 22>(x, u),
+            18 => self.step_fixed::<18, 30>(x, u),
+            22 => self.step_fixed::<22, 38>(x, u),
+            26 => self.step_fixed::<26, 46>(x, u),
             _ => self.step_any(x, u),
         }
     }
 
+    /// NS states, C columns (NS + 2 wheels): four partial sums over the columns (j mod 4), so
+    /// that a state's sum is a chain of C/4 dependent additions, not C (the step's latency is
+    /// what bounds a simulation, each step needing the last).
     #[inline(always)]
-    fn step_fixed<const NS: usize>(&self, x: &mut [f64], u: &[f64]) {
-        let x: &mut [f64; NS] = x.try_into().expect("NS states");
-        let mut acc = [0.0f64; NS];
-        let inputs = x.iter().chain(u).chain(&self.next_input);
-        for (column, &s) in self.columns.chunks_exact(NS).zip(inputs) {
-            let column: &[f64; NS] = column.try_into().expect("a column of NS");
-            for (a, c) in acc.iter_mut().zip(column) {
+    fn step_fixed<const NS: usize, const C: usize>(&self, x: &mut [f64], u: &[f64]) {
+        let nw = (C - NS) / 2;
+        if self.columns.len() != NS * C || u.len() != nw {
+            return self.step_any(x, u);
+        }
+        let mut v = [0.0f64; C];
+        v[..NS].copy_from_slice(x);
+        v[NS..NS + nw].copy_from_slice(u);
+        v[NS + nw..].copy_from_slice(&self.next_input);
+        let (columns, _) = self.columns.as_chunks::<NS>();
+        let mut acc = [[0.0f64; NS]; 4];
+        for j in 0..C {
+            let (lane, s) = (&mut acc[j % 4], v[j]);
+            for (a, c) in lane.iter_mut().zip(&columns[j]) {
                 *a += c * s;
             }
         }
-        *x = acc;
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = (acc[0][i] + acc[1][i]) + (acc[2][i] + acc[3][i]);
+        }
     }
 
     fn step_any(&self, x: &mut [f64], u: &[f64]) {
