@@ -519,11 +519,10 @@ impl Stepper {
         v[..NS].copy_from_slice(x);
         v[NS..NS + nw].copy_from_slice(u);
         v[NS + nw..].copy_from_slice(&self.next_input);
-        let (columns, _) = self.columns.as_chunks::<NS>();
         let mut acc = [[0.0f64; NS]; 4];
         for j in 0..C {
             let (lane, s) = (&mut acc[j % 4], v[j]);
-            for (a, c) in lane.iter_mut().zip(&columns[j]) {
+            for (a, c) in lane.iter_mut().zip(&self.columns[j * NS..(j + 1) * NS]) {
                 *a += c * s;
             }
         }
