@@ -4,6 +4,8 @@
 //!   at 72 km/h over a 2 M-sample class C profile at 0.25 m: the exact step
 //!   x <- Phi x + G_k u_k + G_{k+1} u_{k+1} (8 states, 2 wheels) at every sample. Throughput in
 //!   samples; the target is 30 M samples/s per core.
+//! * `time/halfcar_run/2000000` — the same steps through `Discrete::run`, each wheel's input
+//!   interpolated from the road as it is needed and nothing stored (what a drive simulates).
 //! * `time/halfcar_simulate/2000000` — the same with four output series (body heave and pitch
 //!   accelerations, both tyre forces).
 //! * `time/halfcar_drive/2000000` — what an analysis's `time_domain` runs at one speed: the same
@@ -53,6 +55,20 @@ fn bench_time(c: &mut Criterion) {
         .throughput(Throughput::Elements(SAMPLES as u64));
     g.bench_function("halfcar_states/2000000", |b| {
         b.iter(|| black_box(d.states(black_box(&inputs))))
+    });
+    g.bench_function("halfcar_run/2000000", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            d.run(
+                SAMPLES,
+                |k, u| {
+                    u[0] = inputs[0][k];
+                    u[1] = inputs[1][k];
+                },
+                |_, v| sum += v[0],
+            );
+            black_box(sum)
+        })
     });
     let outputs = [
         Output::Acceleration(0),

@@ -367,9 +367,17 @@ impl Sparse {
         )
     }
 
-    #[inline]
-    fn dot(&self, v: &[f64]) -> f64 {
-        self.0.iter().map(|&(i, c)| c * v[i]).sum()
+    /// The output at each of `count` samples of a block of sample vectors (component j of
+    /// sample k at j BLOCK + k), into `out`: an axpy over the samples per term, which
+    /// vectorises, the terms added in the row's order.
+    fn eval(&self, block: &[f64], count: usize, out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(count, 0.0);
+        for &(j, c) in &self.0 {
+            for (o, x) in out.iter_mut().zip(&block[j * BLOCK..j * BLOCK + count]) {
+                *o += c * x;
+            }
+        }
     }
 }
 
@@ -403,22 +411,15 @@ impl Weighted {
         }
     }
 
-    #[inline]
-    fn take(&mut self, v: &[f64]) {
-        self.raw.push(self.row.dot(v));
-    }
-
-    /// The block taken so far through the filter, the figures and the peaks, into `weighted`.
-    fn flush(&mut self) {
-        self.weighted.clear();
-        for &x in &self.raw {
-            self.weighted.push(self.filter.step(x));
-        }
+    /// The block's `count` samples of the sample vectors `block` (component j of sample k at
+    /// j BLOCK + k) through the filter, the figures and the peaks, into `weighted`.
+    fn flush(&mut self, block: &[f64], count: usize) {
+        self.row.eval(block, count, &mut self.raw);
+        self.filter.apply_into(&self.raw, &mut self.weighted);
+        self.figures.push_block(&self.weighted);
         for &a in &self.weighted {
-            self.figures.push(a);
             self.peaks.push(a);
         }
-        self.raw.clear();
     }
 }
 
@@ -441,13 +442,13 @@ struct WheelForce {
 }
 
 impl WheelForce {
-    #[inline]
-    fn take(&mut self, v: &[f64]) {
-        self.block.push(self.static_load_n + self.row.dot(v));
-    }
-
-    /// The block, its first sample `base`, into the extremes and the intervals.
-    fn flush(&mut self, base: usize) {
+    /// The block (as [`Weighted::flush`]), its first sample `base`, into the extremes and the
+    /// intervals.
+    fn flush(&mut self, block: &[f64], count: usize, base: usize) {
+        self.row.eval(block, count, &mut self.block);
+        for f in &mut self.block {
+            *f += self.static_load_n;
+        }
         for i in 0..self.block.len() {
             self.push(base + i, self.block[i]);
         }
@@ -648,23 +649,28 @@ pub fn drive(
         Some(every) => vec![Vec::with_capacity((len - 1) / every + 1); system.wheels.len()],
         None => Vec::new(),
     };
+    // The block of sample vectors: component j of sample base + k at j BLOCK + k.
+    let width = 2 * system.n() + 2 * system.wheels.len();
+    let mut block = vec![0.0; width * BLOCK];
     let mut base = 0;
-    let mut flush = |base: usize,
+    let mut flush = |block: &[f64],
+                     count: usize,
+                     base: usize,
                      seat_w: &mut Weighted,
                      pitch_w: &mut Weighted,
                      roll_w: &mut Option<Weighted>,
                      wheels: &mut [WheelForce]| {
-        seat_w.flush();
-        pitch_w.flush();
+        seat_w.flush(block, count);
+        pitch_w.flush(block, count);
         if let Some(r) = roll_w.as_mut() {
-            r.flush();
+            r.flush(block, count);
         }
         for w in wheels.iter_mut() {
-            w.flush(base);
+            w.flush(block, count, base);
         }
         if let (Some(s), Some(every)) = (series.as_mut(), every) {
             let first = base.div_ceil(every) * every;
-            for k in (first..base + seat_w.weighted.len()).step_by(every) {
+            for k in (first..base + count).step_by(every) {
                 let i = k - base;
                 s.station_m.push(road.start_m + k as f64 * dx_run);
                 s.time_s.push(k as f64 * dt);
@@ -678,21 +684,22 @@ pub fn drive(
                 }
             }
         }
-        for w in wheels.iter_mut() {
-            w.block.clear();
-        }
     };
     d.run(len, input, |k, v| {
-        seat_w.take(v);
-        pitch_w.take(v);
-        if let Some(r) = roll_w.as_mut() {
-            r.take(v);
+        let i = k - base;
+        for (j, &x) in v.iter().enumerate() {
+            block[j * BLOCK + i] = x;
         }
-        for w in wheels.iter_mut() {
-            w.take(v);
-        }
-        if k + 1 - base == BLOCK || k + 1 == len {
-            flush(base, &mut seat_w, &mut pitch_w, &mut roll_w, &mut wheels);
+        if i + 1 == BLOCK || k + 1 == len {
+            flush(
+                &block,
+                i + 1,
+                base,
+                &mut seat_w,
+                &mut pitch_w,
+                &mut roll_w,
+                &mut wheels,
+            );
             base = k + 1;
         }
     });

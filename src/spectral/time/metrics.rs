@@ -104,7 +104,7 @@ pub fn running_rms_exponential(a: &[f64], dt: f64, tau: f64) -> Vec<f64> {
 /// The ISO 2631-1 figures of the weighted record `a_w` sampled every `dt` s, over T = n dt.
 pub fn figures(a_w: &[f64], dt: f64) -> Figures {
     let mut acc = Accumulator::new(dt);
-    a_w.iter().for_each(|&v| acc.push(v));
+    acc.push_block(a_w);
     acc.finish(a_w.len() as f64 * dt)
 }
 
@@ -151,27 +151,42 @@ impl Accumulator {
         }
     }
 
-    /// The next sample.
-    #[inline]
-    pub fn push(&mut self, v: f64) {
-        let sq = v * v;
-        self.count += 1;
-        self.sum_sq += sq;
-        self.sum_4 += sq * sq;
-        self.peak = self.peak.max(v.abs());
+    /// The next samples, in order, the running sums held in registers over the block.
+    pub fn push_block(&mut self, a: &[f64]) {
         let n = self.window.len();
-        self.window_sum += sq - self.window[self.next];
-        self.window[self.next] = sq;
-        self.next += 1;
-        if self.next == n {
-            self.next = 0;
-            // Summed afresh once per window, so that rounding does not accumulate over a long
-            // record.
-            self.window_sum = self.window.iter().sum();
+        let (mut sum_sq, mut sum_4, mut peak) = (self.sum_sq, self.sum_4, self.peak);
+        let (mut next, mut window_sum) = (self.next, self.window_sum);
+        let (mut lin, mut exp, mut exp_max) = (
+            self.mtvv_linear_sq,
+            self.exponential,
+            self.mtvv_exponential_sq,
+        );
+        let (decay, gain) = (self.decay, self.gain);
+        let window = &mut self.window[..];
+        for &v in a {
+            let sq = v * v;
+            sum_sq += sq;
+            sum_4 += sq * sq;
+            peak = peak.max(v.abs());
+            window_sum += sq - window[next];
+            window[next] = sq;
+            next += 1;
+            if next == n {
+                next = 0;
+                window_sum = window.iter().sum();
+            }
+            lin = lin.max(window_sum.max(0.0) / n as f64);
+            exp = decay * exp + gain * sq;
+            exp_max = exp_max.max(exp);
         }
-        self.mtvv_linear_sq = self.mtvv_linear_sq.max(self.window_sum.max(0.0) / n as f64);
-        self.exponential = self.decay * self.exponential + self.gain * sq;
-        self.mtvv_exponential_sq = self.mtvv_exponential_sq.max(self.exponential);
+        self.count += a.len();
+        (self.sum_sq, self.sum_4, self.peak) = (sum_sq, sum_4, peak);
+        (self.next, self.window_sum) = (next, window_sum);
+        (
+            self.mtvv_linear_sq,
+            self.exponential,
+            self.mtvv_exponential_sq,
+        ) = (lin, exp, exp_max);
     }
 
     /// The samples pushed.

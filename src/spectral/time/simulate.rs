@@ -506,28 +506,42 @@ impl Stepper {
         }
     }
 
-    /// NS states, C columns (NS + 2 wheels): four partial sums over the columns (j mod 4), so
-    /// that a state's sum is a chain of C/4 dependent additions, not C (the step's latency is
-    /// what bounds a simulation, each step needing the last).
+    /// NS states, C columns (NS + 2 wheels): two partial sums over the columns (even and odd
+    /// j), so that a state's sum is a chain of C/2 dependent additions, not C (the step's
+    /// latency bounds a simulation, each step needing the last), in registers.
     #[inline(always)]
     fn step_fixed<const NS: usize, const C: usize>(&self, x: &mut [f64], u: &[f64]) {
         let nw = (C - NS) / 2;
-        if self.columns.len() != NS * C || u.len() != nw {
+        if self.columns.len() != NS * C || u.len() != nw || x.len() != NS {
             return self.step_any(x, u);
         }
         let mut v = [0.0f64; C];
         v[..NS].copy_from_slice(x);
         v[NS..NS + nw].copy_from_slice(u);
         v[NS + nw..].copy_from_slice(&self.next_input);
-        let mut acc = [[0.0f64; NS]; 4];
-        for j in 0..C {
-            let (lane, s) = (&mut acc[j % 4], v[j]);
-            for (a, c) in lane.iter_mut().zip(&self.columns[j * NS..(j + 1) * NS]) {
-                *a += c * s;
+        let col = |j: usize| -> &[f64; NS] {
+            self.columns[j * NS..(j + 1) * NS]
+                .try_into()
+                .expect("a column of NS")
+        };
+        let (mut even, mut odd) = ([0.0f64; NS], [0.0f64; NS]);
+        let mut j = 0;
+        while j + 1 < C {
+            let (c0, c1, s0, s1) = (col(j), col(j + 1), v[j], v[j + 1]);
+            for i in 0..NS {
+                even[i] += c0[i] * s0;
+                odd[i] += c1[i] * s1;
+            }
+            j += 2;
+        }
+        if j < C {
+            let (c0, s0) = (col(j), v[j]);
+            for i in 0..NS {
+                even[i] += c0[i] * s0;
             }
         }
         for (i, xi) in x.iter_mut().enumerate() {
-            *xi = (acc[0][i] + acc[1][i]) + (acc[2][i] + acc[3][i]);
+            *xi = even[i] + odd[i];
         }
     }
 

@@ -325,7 +325,34 @@ impl Filter {
     /// The weighted record of `x`, filtered from rest (the filter's state is left as the last
     /// sample left it, so a record may be filtered in pieces).
     pub fn apply(&mut self, x: &[f64]) -> Vec<f64> {
-        x.iter().map(|&v| self.step(v)).collect()
+        let mut out = Vec::with_capacity(x.len());
+        self.apply_into(x, &mut out);
+        out
+    }
+
+    /// The weighted values of the next samples `x` into `out` (cleared first), as [`Filter::step`]
+    /// gives them one by one: the sections' states held in registers over the block (a filter
+    /// of 2, 3 or 4 sections, every weighting's, gets a loop of its own length).
+    pub fn apply_into(&mut self, x: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        let k = self.weighting.gain;
+        fn run<const N: usize>(sections: &mut [Biquad], k: f64, x: &[f64], out: &mut Vec<f64>) {
+            let mut s: [Biquad; N] = sections.try_into().expect("N sections");
+            out.extend(x.iter().map(|&v| {
+                let mut y = v;
+                for b in &mut s {
+                    y = b.step(y);
+                }
+                k * y
+            }));
+            sections.copy_from_slice(&s);
+        }
+        match self.sections.len() {
+            2 => run::<2>(&mut self.sections, k, x, out),
+            3 => run::<3>(&mut self.sections, k, x, out),
+            4 => run::<4>(&mut self.sections, k, x, out),
+            _ => out.extend(x.iter().map(|&v| self.step(v))),
+        }
     }
 
     /// The weighted value of the next sample `x` (a record filtered one sample at a time, as a
