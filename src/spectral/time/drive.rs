@@ -278,15 +278,22 @@ struct SeriesRun {
 }
 
 /// The largest peaks of a record fed one sample at a time: a sample is a peak when its |a| is
-/// above every earlier one and at least every later one within `half` samples (a monotone
-/// queue of the window's candidates, so each sample is looked at a constant number of times).
+/// above every earlier one and at least every later one within `half` samples.
+///
+/// Once [`PEAKS`] peaks are known, a sample whose |a| is at most the least of them, `floor`, can
+/// neither be one of the largest (it would not displace the least) nor keep a sample above the
+/// floor from being a peak (it is below it): such samples, nearly all of a long record, are
+/// passed over at the cost of one comparison. The others are kept while they are within a window
+/// of one still to be judged, and each is judged once its window has passed.
 #[derive(Debug, Clone)]
 struct Peaks {
     half: usize,
-    /// (index, |a|, a), |a| decreasing; the front is the earliest maximum of the window.
-    queue: VecDeque<(usize, f64, f64)>,
-    /// The next sample to judge.
-    judged: usize,
+    /// |a| of the least of the best once there are [`PEAKS`] of them, else 0.
+    floor: f64,
+    /// (index, |a|, a) of the samples above the floor in the last 2 half + 1, in order.
+    recent: VecDeque<(usize, f64, f64)>,
+    /// The first of `recent` not yet judged.
+    unjudged: usize,
     pushed: usize,
     /// (index, a), largest |a| first, at most [`PEAKS`].
     best: Vec<(usize, f64)>,
@@ -296,8 +303,9 @@ impl Peaks {
     fn new(half: usize) -> Self {
         Self {
             half,
-            queue: VecDeque::new(),
-            judged: 0,
+            floor: 0.0,
+            recent: VecDeque::new(),
+            unjudged: 0,
             pushed: 0,
             best: Vec::with_capacity(PEAKS + 1),
         }
@@ -308,27 +316,41 @@ impl Peaks {
         let k = self.pushed;
         self.pushed += 1;
         let m = a.abs();
-        while self.queue.back().is_some_and(|&(_, b, _)| b < m) {
-            self.queue.pop_back();
+        if m > self.floor {
+            self.recent.push_back((k, m, a));
         }
-        self.queue.push_back((k, m, a));
-        if k >= self.half {
-            self.judge();
+        // The next to judge is due when its window has passed.
+        if let Some(&(i, _, _)) = self.recent.get(self.unjudged) {
+            if k >= i + self.half {
+                self.judge_due(k);
+            }
         }
     }
 
-    /// Judge sample `self.judged`, whose window ends at the last sample pushed.
-    fn judge(&mut self) {
-        let c = self.judged;
-        self.judged += 1;
-        let lo = c.saturating_sub(self.half);
-        while self.queue.front().is_some_and(|&(i, _, _)| i < lo) {
-            self.queue.pop_front();
-        }
-        if let Some(&(i, m, a)) = self.queue.front() {
-            if i == c && m > 0.0 {
+    /// Judge every kept sample whose window ends at or before `last`, then forget those no
+    /// sample still to be judged can see.
+    fn judge_due(&mut self, last: usize) {
+        while let Some(&(i, m, a)) = self.recent.get(self.unjudged) {
+            if i + self.half > last {
+                break;
+            }
+            let lo = i.saturating_sub(self.half);
+            let peak = m > self.floor
+                && self.recent.iter().all(|&(j, n, _)| {
+                    j < lo || j > i + self.half || j == i || (j < i && n < m) || (j > i && n <= m)
+                });
+            if peak {
                 self.offer(i, a);
             }
+            self.unjudged += 1;
+        }
+        let horizon = match self.recent.get(self.unjudged) {
+            Some(&(i, _, _)) => i.saturating_sub(self.half),
+            None => last.saturating_sub(self.half),
+        };
+        while self.recent.front().is_some_and(|&(j, _, _)| j < horizon) {
+            self.recent.pop_front();
+            self.unjudged -= 1;
         }
     }
 
@@ -340,13 +362,16 @@ impl Peaks {
         let at = self.best.partition_point(|&(_, b)| b.abs() >= m);
         self.best.insert(at, (i, a));
         self.best.truncate(PEAKS);
+        if self.best.len() == PEAKS {
+            self.floor = self.best[PEAKS - 1].1.abs();
+        }
     }
 
-    /// The peaks, once every sample is pushed: the last `half` samples judged on the window
-    /// that the record's end cuts short.
+    /// The peaks, once every sample is pushed: the last ones judged on the window that the
+    /// record's end cuts short.
     fn finish(mut self) -> Vec<(usize, f64)> {
-        while self.judged < self.pushed {
-            self.judge();
+        if self.pushed > 0 {
+            self.judge_due(self.pushed - 1 + self.half);
         }
         self.best
     }
