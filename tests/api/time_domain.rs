@@ -288,4 +288,32 @@ async fn bad_time_domain_options_are_422s_naming_the_field() {
                       "speeds_kmh": [80], "time_domain": {"step_m": 0.5}});
     let p = app.post_json("/v1/analyses", &body).await.problem(422);
     assert_eq!(p["field"], "time_domain.step_m", "{p}");
+    // A vehicle the bounds let through whose stiffness is singular to working precision (two
+    // axles 6e-63 m apart, a suspension of 2e-313 N/m: contract fuzzing found it): the spectral
+    // analysis answers, the time domain has no static loads and says so.
+    let vehicle = json!({
+        "body_mass_kg": 159671550.99507448, "pitch_inertia_kg_m2": 530149520.00777465,
+        "roll_inertia_kg_m2": 552669812.5177497,
+        "axles": [
+            {"x_m": 2.821173562885081e-83, "track_width_m": 1.1796510384924688,
+             "suspension_stiffness_n_m": 1.5, "suspension_damping_n_s_m": 5.960464477539063e-08,
+             "unsprung_mass_kg": 315599594.4221198, "tyre_stiffness_n_m": 299933742.8400997,
+             "tyre_damping_n_s_m": 0.0, "anti_roll_stiffness_n_m_per_rad": 20531697.675569396},
+            {"x_m": -5.712522454670655e-63, "track_width_m": 12.41005842263885,
+             "suspension_stiffness_n_m": 2.2250738585e-313, "suspension_damping_n_s_m": 815856208.603115,
+             "unsprung_mass_kg": 999999999.9999999, "tyre_stiffness_n_m": 223121079.1475549,
+             "anti_roll_stiffness_n_m_per_rad": 647936912.2600539}
+        ]
+    });
+    let profile = json!({"tracks": [class_c(4_000)], "spacing_m": 0.25});
+    let spectral = app
+        .post_json(
+            "/v1/analyses",
+            &json!({"profile": profile, "vehicle": vehicle}),
+        )
+        .await;
+    assert_eq!(spectral.status, 200);
+    let body = json!({"profile": profile, "vehicle": vehicle, "time_domain": {}});
+    let p = app.post_json("/v1/analyses", &body).await.problem(422);
+    assert_eq!(p["field"], "vehicle", "{p}");
 }

@@ -464,6 +464,8 @@ struct WheelForce {
     intervals: Vec<ContactLost>,
     count: usize,
     lost_samples: usize,
+    /// Whether every force was finite.
+    finite: bool,
 }
 
 impl WheelForce {
@@ -481,6 +483,7 @@ impl WheelForce {
 
     #[inline]
     fn push(&mut self, k: usize, f: f64) {
+        self.finite &= f.is_finite();
         self.min = self.min.min(f);
         self.max = self.max.max(f);
         if f <= 0.0 {
@@ -591,6 +594,14 @@ pub fn drive(
     seat: Seat,
     options: &TimeDomainOptions,
 ) -> Result<(TimeDomain, Option<String>), InvalidInput> {
+    if let Some(w) = system.wheels.iter().find(|w| !w.static_load_n.is_finite()) {
+        return Err(InvalidInput::new(
+            "vehicle",
+            format!("static load of {} {}", w.name, w.static_load_n),
+            "has no static equilibrium (its stiffness matrix is singular to working precision): \
+             the time domain needs each wheel's static load",
+        ));
+    }
     let speed_mps = speed_kmh / 3.6;
     let samples = road.tracks[0].len();
     let (substeps, len) = run_size(samples, road.dx_m, speed_mps);
@@ -635,6 +646,7 @@ pub fn drive(
             intervals: Vec::new(),
             count: 0,
             lost_samples: 0,
+            finite: true,
         })
         .collect();
     // Each wheel's track and delay in run samples; the input linear between profile samples.
@@ -743,12 +755,45 @@ pub fn drive(
             .collect();
         (f, p)
     };
+    let overflowed = || {
+        InvalidInput::new(
+            "time_domain",
+            format!("{speed_kmh} km/h"),
+            "the run left the range of double precision (a value not finite): the vehicle or the \
+             profile is beyond what a simulation can hold",
+        )
+    };
+    if wheels.iter().any(|w| !w.finite) {
+        return Err(overflowed());
+    }
     let (sf, sp) = peaks(seat_w);
     let (pf, pp) = peaks(pitch_w);
-    let roll = roll_w.map(|r| {
-        let (f, p) = peaks(r);
-        rotation_figures(&f, p)
-    });
+    let (roll_figures, roll_peaks) = match roll_w.map(peaks) {
+        Some((f, p)) => (Some(f), Some(p)),
+        None => (None, None),
+    };
+    let finite = |f: &Figures| {
+        [
+            f.weighted_rms,
+            f.mtvv_linear,
+            f.mtvv_exponential,
+            f.vdv,
+            f.peak,
+        ]
+        .into_iter()
+        .chain(
+            [f.crest_factor, f.ratios.mtvv, f.ratios.vdv]
+                .into_iter()
+                .flatten(),
+        )
+        .all(f64::is_finite)
+    };
+    if !(finite(&sf) && finite(&pf) && roll_figures.as_ref().is_none_or(finite)) {
+        return Err(overflowed());
+    }
+    let roll = roll_figures
+        .zip(roll_peaks)
+        .map(|(f, p)| rotation_figures(&f, p));
     Ok((
         TimeDomain {
             duration_s,
