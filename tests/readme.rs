@@ -195,3 +195,41 @@ fn the_limits_table_states_the_checked_bounds() {
         assert!(api.contains(&row), "docs/api.md lacks the row\n{row}");
     }
 }
+
+#[test]
+fn the_time_domain_page_states_the_constants_the_code_uses() {
+    use ridespec::spectral::time::drive::{
+        MAX_CONTACT_INTERVALS, MIN_SAMPLE_RATE_HZ, PEAKS, PEAK_HALF_WINDOW_S,
+    };
+    use ridespec::summary::SUMMARY_TIME_DOMAIN_MAX_BYTES;
+    let text = page("docs/time-domain.md")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    // Thousands as the page writes them, with a space.
+    let spaced = |n: usize| {
+        let s = n.to_string();
+        let mut out = String::new();
+        for (i, c) in s.chars().enumerate() {
+            if i > 0 && (s.len() - i) % 3 == 0 {
+                out.push(' ');
+            }
+            out.push(c);
+        }
+        out
+    };
+    for phrase in [
+        format!("below {MIN_SAMPLE_RATE_HZ} samples per second"),
+        format!("the {PEAKS} largest peaks"),
+        format!("within {PEAK_HALF_WINDOW_S} s either side"),
+        format!("the first {MAX_CONTACT_INTERVALS} intervals"),
+        format!("more than {} samples in all", spaced(MAX_TIME_SAMPLES)),
+        format!("at most {} points per speed", spaced(MAX_SERIES_POINTS)),
+        format!("under {} KB", SUMMARY_TIME_DOMAIN_MAX_BYTES / 1024),
+    ] {
+        assert!(
+            text.contains(&phrase),
+            "docs/time-domain.md lacks {phrase:?}"
+        );
+    }
+}
