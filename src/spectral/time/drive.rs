@@ -476,16 +476,25 @@ impl WheelForce {
         for f in &mut self.block {
             *f += self.static_load_n;
         }
-        for i in 0..self.block.len() {
-            self.push(base + i, self.block[i]);
+        // The extremes and finiteness in one pass the compiler vectorises; the runs <= 0 looked
+        // for only when the block has one or one is open.
+        let (mut min, mut max, mut finite) = (self.min, self.max, self.finite);
+        for &f in &self.block {
+            min = min.min(f);
+            max = max.max(f);
+            finite &= f.is_finite();
+        }
+        (self.min, self.max, self.finite) = (min, max, finite);
+        if min <= 0.0 || self.open.is_some() {
+            for i in 0..self.block.len() {
+                self.push(base + i, self.block[i]);
+            }
         }
     }
 
+    /// Sample k's force into the runs <= 0 (the extremes are the block's).
     #[inline]
     fn push(&mut self, k: usize, f: f64) {
-        self.finite &= f.is_finite();
-        self.min = self.min.min(f);
-        self.max = self.max.max(f);
         if f <= 0.0 {
             self.lost_samples += 1;
             if self.open.is_none() {
@@ -724,8 +733,10 @@ pub fn drive(
     };
     d.run(len, input, |k, v| {
         let i = k - base;
-        for (j, &x) in v.iter().enumerate() {
-            block[j * BLOCK + i] = x;
+        for (column, &x) in block.chunks_exact_mut(BLOCK).zip(v) {
+            if let Some(slot) = column.get_mut(i) {
+                *slot = x;
+            }
         }
         if i + 1 == BLOCK || k + 1 == len {
             flush(
