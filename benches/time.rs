@@ -10,7 +10,8 @@
 //!   accelerations, both tyre forces).
 //! * `time/halfcar_drive/2000000` — what an analysis's `time_domain` runs at one speed: the same
 //!   drive with the seat weighted by Wk and the pitch by We (filters, ISO 2631-1 figures and
-//!   peaks, sample by sample) and both wheels' total force and contact-loss intervals.
+//!   peaks, sample by sample) and both wheels' total force and contact-loss intervals, on one
+//!   thread (`halfcar_drive_pipelined`: the simulation and the rest on two).
 //! * `time/wk_figures/2000000` — a 2 M-sample record at 1 kHz weighted by Wk, with its ISO 2631-1
 //!   figures (a_w, both MTVV, VDV, crest factor).
 //!
@@ -96,6 +97,22 @@ fn bench_time(c: &mut Criterion) {
                     72.0,
                     Seat::default(),
                     &TimeDomainOptions::default(),
+                    false,
+                )
+                .expect("runs"),
+            )
+        })
+    });
+    g.bench_function("halfcar_drive_pipelined/2000000", |b| {
+        b.iter(|| {
+            black_box(
+                drive(
+                    &system,
+                    at,
+                    72.0,
+                    Seat::default(),
+                    &TimeDomainOptions::default(),
+                    true,
                 )
                 .expect("runs"),
             )

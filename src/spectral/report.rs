@@ -359,9 +359,8 @@ pub fn analyze(
     })
 }
 
-/// Each listed speed's `time_domain`: the runs on two threads when `options.two_threads` (they
-/// share nothing but the profile and the vehicle), and one warning for the speeds whose rate
-/// leaves the 100 Hz band limit out.
+/// Each listed speed's `time_domain`, and one warning for the speeds whose rate leaves the
+/// 100 Hz band limit out.
 fn time_domain(
     responses: &mut [SpeedResponse],
     system: &super::vehicle::System,
@@ -376,23 +375,17 @@ fn time_domain(
         start_m: profile.start_m(),
     };
     let seat = options.comfort.seat();
-    let run = |r: &mut SpeedResponse| -> Result<Option<String>, InvalidInput> {
-        let (td, warning) = drive::drive(system, road, r.speed_kmh, seat, t)?;
-        r.time_domain = Some(td);
-        Ok(warning.map(|_| format!("{} km/h", r.speed_kmh)))
-    };
-    let results: Vec<Result<Option<String>, InvalidInput>> =
-        if options.two_threads && responses.len() > 1 {
-            let (a, b) = responses.split_at_mut(responses.len().div_ceil(2));
-            std::thread::scope(|scope| {
-                let other = scope.spawn(|| b.iter_mut().map(run).collect::<Vec<_>>());
-                let mut first: Vec<_> = a.iter_mut().map(run).collect();
-                first.extend(other.join().expect("a time-domain run does not panic"));
-                first
-            })
-        } else {
-            responses.iter_mut().map(run).collect()
-        };
+    // One speed after the other, each on two threads when the report may take two (the
+    // simulation and the rest of the run side by side).
+    let results: Vec<Result<Option<String>, InvalidInput>> = responses
+        .iter_mut()
+        .map(|r| {
+            let (td, warning) =
+                drive::drive(system, road, r.speed_kmh, seat, t, options.two_threads)?;
+            r.time_domain = Some(td);
+            Ok(warning.map(|_| format!("{} km/h", r.speed_kmh)))
+        })
+        .collect();
     let mut low = Vec::new();
     for r in results {
         if let Some(speed) = r? {

@@ -591,7 +591,7 @@ fn elevation(z: &[f64], p: f64) -> f64 {
 
 /// The vehicle `system` driven along `road` at `speed_kmh` with the seat at `seat`: the figures,
 /// and the warning of the weighting (the 100 Hz band limit left out at 200 samples per second or
-/// fewer), if any.
+/// fewer), if any. `pipelined` runs the simulation and the rest on two threads.
 ///
 /// # Errors
 /// `speeds_kmh` when the run's rate is outside what the weightings take (not for a speed and a
@@ -602,6 +602,7 @@ pub fn drive(
     speed_kmh: f64,
     seat: Seat,
     options: &TimeDomainOptions,
+    pipelined: bool,
 ) -> Result<(TimeDomain, Option<String>), InvalidInput> {
     if let Some(w) = system.wheels.iter().find(|w| !w.static_load_n.is_finite()) {
         return Err(InvalidInput::new(
@@ -695,17 +696,9 @@ pub fn drive(
         Some(every) => vec![Vec::with_capacity((len - 1) / every + 1); system.wheels.len()],
         None => Vec::new(),
     };
-    // The block of sample vectors: component j of sample base + k at j BLOCK + k.
+    // A block of sample vectors: component j of sample base + k at j BLOCK + k.
     let width = 2 * system.n() + 2 * system.wheels.len();
-    let mut block = vec![0.0; width * BLOCK];
-    let mut base = 0;
-    let mut flush = |block: &[f64],
-                     count: usize,
-                     base: usize,
-                     seat_w: &mut Weighted,
-                     pitch_w: &mut Weighted,
-                     roll_w: &mut Option<Weighted>,
-                     wheels: &mut [WheelForce]| {
+    let mut flush = |block: &[f64], count: usize, base: usize| {
         seat_w.flush(block, count);
         pitch_w.flush(block, count);
         if let Some(r) = roll_w.as_mut() {
@@ -731,26 +724,52 @@ pub fn drive(
             }
         }
     };
-    d.run(len, input, |k, v| {
-        let i = k - base;
-        for (column, &x) in block.chunks_exact_mut(BLOCK).zip(v) {
-            if let Some(slot) = column.get_mut(i) {
-                *slot = x;
+    // The simulation writes sample k of the block; `hand_on` gets each full block (and the last).
+    let simulate = |hand_on: &mut dyn FnMut(&mut Vec<f64>, usize, usize)| {
+        let mut block = vec![0.0; width * BLOCK];
+        let mut base = 0;
+        d.run(len, input, |k, v| {
+            let i = k - base;
+            for (column, &x) in block.chunks_exact_mut(BLOCK).zip(v) {
+                if let Some(slot) = column.get_mut(i) {
+                    *slot = x;
+                }
             }
-        }
-        if i + 1 == BLOCK || k + 1 == len {
-            flush(
-                &block,
-                i + 1,
-                base,
-                &mut seat_w,
-                &mut pitch_w,
-                &mut roll_w,
-                &mut wheels,
-            );
-            base = k + 1;
-        }
-    });
+            if i + 1 == BLOCK || k + 1 == len {
+                hand_on(&mut block, i + 1, base);
+                base = k + 1;
+            }
+        });
+    };
+    if pipelined {
+        // The simulation on this thread, the filters, figures, peaks and wheels on another, a
+        // block behind: each is a chain of its own, and two cores run them side by side.
+        std::thread::scope(|scope| {
+            let (full, blocks) = std::sync::mpsc::sync_channel::<(Vec<f64>, usize, usize)>(2);
+            let (give_back, spare) = std::sync::mpsc::channel::<Vec<f64>>();
+            let consumer = scope.spawn(move || {
+                for (block, count, base) in blocks {
+                    flush(&block, count, base);
+                    // The simulation may have finished and gone: the block is then dropped.
+                    let _ = give_back.send(block);
+                }
+            });
+            simulate(&mut |block, count, base| {
+                let next = spare
+                    .try_recv()
+                    .unwrap_or_else(|_| vec![0.0; width * BLOCK]);
+                let done = std::mem::replace(block, next);
+                full.send((done, count, base))
+                    .expect("the time-domain consumer runs until the blocks end");
+            });
+            drop(full);
+            consumer
+                .join()
+                .expect("the time-domain consumer does not panic");
+        });
+    } else {
+        simulate(&mut |block, count, base| flush(block, count, base));
+    }
     let duration_s = (samples - 1) as f64 * road.dx_m / speed_mps;
     let peaks = |w: Weighted| -> (Figures, Vec<Peak>) {
         let f = w.figures.finish(duration_s);
