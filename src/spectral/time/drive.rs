@@ -15,7 +15,7 @@
 //!   and roll accelerations by We, each with the ISO 2631-1 figures of [`metrics`](super::metrics)
 //!   and its [`PEAKS`] largest peaks; each wheel's total tyre force (the static load plus the
 //!   dynamic force) with its least and greatest value and the intervals where it is <= 0.
-//! * Nothing is held whole: the simulation hands on one sample at a time to the filters, the
+//! * Nothing is held whole: the simulation hands on blocks of samples to the filters, the
 //!   figures, the peaks and the intervals, and only the series asked for (one point every
 //!   `step_m`) is kept, so memory does not grow with the profile.
 //!
