@@ -88,36 +88,18 @@ fn bench_time(c: &mut Criterion) {
         start_m: 0.0,
     };
     // 72 km/h on 0.25 m: 80 samples a second, one step per sample.
-    g.bench_function("halfcar_drive/2000000", |b| {
-        b.iter(|| {
-            black_box(
-                drive(
-                    &system,
-                    at,
-                    72.0,
-                    Seat::default(),
-                    &TimeDomainOptions::default(),
-                    false,
-                )
-                .expect("runs"),
-            )
-        })
-    });
-    g.bench_function("halfcar_drive_pipelined/2000000", |b| {
-        b.iter(|| {
-            black_box(
-                drive(
-                    &system,
-                    at,
-                    72.0,
-                    Seat::default(),
-                    &TimeDomainOptions::default(),
-                    true,
-                )
-                .expect("runs"),
-            )
-        })
-    });
+    for (id, pipelined) in [
+        ("halfcar_drive/2000000", false),
+        ("halfcar_drive_pipelined/2000000", true),
+    ] {
+        g.bench_function(id, |b| {
+            b.iter(|| {
+                let options = TimeDomainOptions::default();
+                let run = drive(&system, at, 72.0, Seat::default(), &options, pipelined);
+                black_box(run.expect("runs"))
+            })
+        });
+    }
     let record: Vec<f64> = road.iter().map(|z| z * 1e3).collect();
     g.bench_function("wk_figures/2000000", |b| {
         b.iter(|| {

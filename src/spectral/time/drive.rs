@@ -24,7 +24,7 @@
 //! model's, not a wheel's in flight).
 
 use super::metrics::{Accumulator, Figures};
-use super::simulate::{LinearModel, Output};
+use super::simulate::{elevation, LinearModel, Output};
 use super::weighting::{Filter, WeightingName};
 use crate::spectral::ride::Seat;
 use crate::spectral::vehicle::{System, Track};
@@ -265,16 +265,6 @@ pub struct TimeSeries {
     pub roll_weighted_rad_s2: Option<Vec<f64>>,
     /// Each wheel's total tyre force (N).
     pub tyre_force_n: BTreeMap<String, Vec<f64>>,
-}
-
-/// A series while it is made: the wheels' forces by index.
-struct SeriesRun {
-    step_m: f64,
-    station_m: Vec<f64>,
-    time_s: Vec<f64>,
-    seat_weighted_m_s2: Vec<f64>,
-    pitch_weighted_rad_s2: Vec<f64>,
-    roll_weighted_rad_s2: Option<Vec<f64>>,
 }
 
 /// The largest peaks of a record fed one sample at a time: a sample is a peak when its |a| is
@@ -575,20 +565,6 @@ pub struct TimeRoad<'a> {
     pub start_m: f64,
 }
 
-/// The elevation of `z` at position `p` (in samples), linear between samples, relative to the
-/// first, and the first before the profile (a level lead-in).
-#[inline]
-fn elevation(z: &[f64], p: f64) -> f64 {
-    if p <= 0.0 {
-        return 0.0;
-    }
-    let i = p as usize;
-    let f = p - i as f64;
-    let now = z[i];
-    let next = z[(i + 1).min(z.len() - 1)];
-    now + f * (next - now) - z[0]
-}
-
 /// The vehicle `system` driven along `road` at `speed_kmh` with the seat at `seat`: the figures,
 /// and the warning of the weighting (the 100 Hz band limit left out at 200 samples per second or
 /// fewer), if any. `pipelined` runs the simulation and the rest on two threads.
@@ -682,13 +658,15 @@ pub fn drive(
     let mut series = every.map(|every| {
         let points = (len - 1) / every + 1;
         let v = || Vec::with_capacity(points);
-        SeriesRun {
+        TimeSeries {
             step_m: every as f64 * dx_run,
             station_m: v(),
             time_s: v(),
             seat_weighted_m_s2: v(),
             pitch_weighted_rad_s2: v(),
             roll_weighted_rad_s2: roll_w.as_ref().map(|_| v()),
+            // Named when the run is done; `force_series` holds them in wheel order meanwhile.
+            tyre_force_n: BTreeMap::new(),
         }
     });
     // Each wheel's force series in wheel order, named when the run is done.
@@ -839,18 +817,13 @@ pub fn drive(
                 .map(|(w, f)| (w.name.clone(), f.finish(len)))
                 .collect(),
             series: series.map(|s| TimeSeries {
-                step_m: s.step_m,
-                station_m: s.station_m,
-                time_s: s.time_s,
-                seat_weighted_m_s2: s.seat_weighted_m_s2,
-                pitch_weighted_rad_s2: s.pitch_weighted_rad_s2,
-                roll_weighted_rad_s2: s.roll_weighted_rad_s2,
                 tyre_force_n: system
                     .wheels
                     .iter()
                     .map(|w| w.name.clone())
                     .zip(force_series)
                     .collect(),
+                ..s
             }),
         },
         warning,

@@ -558,6 +558,20 @@ impl Stepper {
     }
 }
 
+/// The elevation of `z` at position `p` (in samples), linear between samples, relative to the
+/// first, and the first before the profile (a level lead-in).
+#[inline]
+pub fn elevation(z: &[f64], p: f64) -> f64 {
+    if p <= 0.0 {
+        return 0.0;
+    }
+    let i = p as usize;
+    let f = p - i as f64;
+    let now = z[i];
+    let next = z[(i + 1).min(z.len() - 1)];
+    now + f * (next - now) - z[0]
+}
+
 /// Each wheel's input from its track: `tracks[track[w]]` sampled every `dx_m` (m), taken
 /// `delays_m[w]` behind the front axle (linear interpolation between samples; the first
 /// elevation before the profile starts, a level lead-in), relative to the track's first
@@ -616,20 +630,8 @@ pub fn wheel_inputs(
                     "must be a finite number, zero or more",
                 ));
             }
-            let z0 = z[0];
             let shift = d / dx_m;
-            Ok((0..len)
-                .map(|k| {
-                    let p = k as f64 - shift;
-                    if p <= 0.0 {
-                        return 0.0;
-                    }
-                    let i = p.floor() as usize;
-                    let f = p - i as f64;
-                    let next = z[(i + 1).min(len - 1)];
-                    z[i] + f * (next - z[i]) - z0
-                })
-                .collect())
+            Ok((0..len).map(|k| elevation(z, k as f64 - shift)).collect())
         })
         .collect()
 }
