@@ -12,6 +12,7 @@
 
 pub mod drive;
 pub mod metrics;
+mod peaks;
 pub mod simulate;
 pub mod vibration;
 
