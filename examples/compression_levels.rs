@@ -93,7 +93,7 @@ fn main() {
         type Codec<'a> = (&'a str, Vec<i32>, &'a dyn Fn(&[u8], i32) -> Vec<u8>);
         // zstd's negative levels are its fast ones (`--fast=N`): shorter match searches, and
         // literals left uncompressed when Huffman coding them does not pay.
-        let codecs: [Codec; 4] = [
+        let codecs: [Codec; 5] = [
             (
                 "zstd",
                 vec![-7, -5, -4, -3, -2, -1, 1, 2, 3, 4, 6, 9, 12, 19],
@@ -108,6 +108,10 @@ fn main() {
                 brotli(b, l as u32)
             }),
             ("gzip", vec![1, 2, 3, 4, 6, 9], &|b, l| gzip(b, l as u32)),
+            // The service's literal-only deflate (no level: one Huffman code per block).
+            ("gzip, literals only (ridespec)", vec![0], &|b, _| {
+                ridespec::http::compress::gzip::gzip(b)
+            }),
         ];
         for (coding, levels, f) in codecs {
             for level in levels {

@@ -38,6 +38,8 @@ use std::convert::Infallible;
 use std::io::Write;
 use std::sync::{Arc, Mutex};
 
+pub mod gzip;
+
 /// Answers shorter than this are sent as they are: the coding's frame and the client's work
 /// would cost more than the bytes saved (problem documents, summaries, health).
 pub const MIN_COMPRESS_BYTES: usize = 1024;
@@ -55,9 +57,6 @@ pub const BROTLI_QUALITY: u32 = 1;
 
 /// Brotli's window, as log2 of its bytes (10..=24): 4 MiB, past the largest answer.
 pub const BROTLI_WINDOW_LOG2: u32 = 22;
-
-/// gzip's (deflate's) level (0..=9).
-pub const GZIP_LEVEL: u32 = 1;
 
 /// How many compressed static answers (path and coding) are kept at most; past it, one is
 /// compressed for each request (still in the bounded work) and not kept.
@@ -178,11 +177,25 @@ impl<S: Send + Sync> FromRequestParts<S> for AcceptEncoding {
     }
 }
 
+/// deflate's level (0..=9) for gzip answers under [`GZIP_LITERALS_FROM_BYTES`] (and every static
+/// answer, compressed once): where the matches of markup (a chart's SVG, the page) pay.
+pub const GZIP_LEVEL: u32 = 1;
+
+/// From this size a gzip answer computed per request is literals only, Huffman-coded per block ([`gzip::gzip`]): a
+/// report's digits compress by their entropy coding, and deflate's match search at level 1 cost
+/// six times as much for 5 % fewer bytes (docs/compression.md).
+pub const GZIP_LITERALS_FROM_BYTES: usize = 64 * 1024;
+
 /// `body` in `coding` at this service's level for it.
 ///
 /// # Errors
 /// The codec's error, which for a body in memory is a bug of the codec (an `io::Error`).
 pub fn compress(coding: Coding, body: &[u8]) -> std::io::Result<Vec<u8>> {
+    encode(coding, body, body.len() >= GZIP_LITERALS_FROM_BYTES)
+}
+
+/// `body` in `coding`, gzip as literals only when `literals_only`.
+fn encode(coding: Coding, body: &[u8], literals_only: bool) -> std::io::Result<Vec<u8>> {
     match coding {
         Coding::Identity => Ok(body.to_vec()),
         Coding::Zstd => zstd_compress(body),
@@ -200,6 +213,7 @@ pub fn compress(coding: Coding, body: &[u8]) -> std::io::Result<Vec<u8>> {
             }
             Ok(out)
         }
+        Coding::Gzip if literals_only => Ok(gzip::gzip(body)),
         Coding::Gzip => {
             let mut e = flate2::write::GzEncoder::new(
                 Vec::with_capacity(body.len() / 4),
@@ -337,7 +351,9 @@ pub(crate) async fn statics(State(state): State<AppState>, req: Request, next: N
             };
             let ran = state
                 .compute
-                .run(&admission, move || compress(coding, &bytes))
+                // Kept once made: gzip with deflate's matches whatever the size (the OpenAPI
+                // document is markup, which literals alone compress poorly).
+                .run(&admission, move || encode(coding, &bytes, false))
                 .await;
             let coded = match ran {
                 Ok(Ok(c)) => Bytes::from(c),

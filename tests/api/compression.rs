@@ -204,6 +204,45 @@ async fn the_coding_follows_the_clients_q_values() {
     }
 }
 
+/// gzip is literals only from `GZIP_LITERALS_FROM_BYTES` (the report: its bytes are the
+/// literal-only coder's), deflate at `GZIP_LEVEL` below it (a chart: flate2's bytes at that
+/// level) and for the static answers whatever their size (the OpenAPI document).
+#[tokio::test]
+async fn gzip_codes_a_large_answer_as_literals_and_markup_with_matches() {
+    use ridespec::http::compress::{gzip, GZIP_LEVEL, GZIP_LITERALS_FROM_BYTES};
+    use std::io::Write;
+    let app = spawn_app();
+    let sorel = read(SOREL);
+    let deflated = |body: &[u8]| {
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::new(GZIP_LEVEL));
+        e.write_all(body).unwrap();
+        e.finish().unwrap()
+    };
+    let report = || post("/v1/analyses", "text/csv", &sorel, None);
+    let chart = || post("/v1/charts/psd", "text/csv", &sorel, None);
+    let openapi = || Request::get("/openapi.json").body(Body::empty()).unwrap();
+    for (what, make, literals) in [
+        ("the report", &report as &dyn Fn() -> Request<Body>, true),
+        ("an SVG chart", &chart, false),
+        ("the OpenAPI document", &openapi, false),
+    ] {
+        let plain = app.send(make()).await.body;
+        let coded = app.send(with_encoding(make(), Some("gzip"))).await.body;
+        assert_eq!(
+            plain.len() >= GZIP_LITERALS_FROM_BYTES,
+            literals || what.contains("OpenAPI"),
+            "{what}: {} bytes",
+            plain.len()
+        );
+        let want = if literals {
+            gzip::gzip(&plain)
+        } else {
+            deflated(&plain)
+        };
+        assert!(coded == want, "{what}: not the bytes of its gzip coder");
+    }
+}
+
 #[tokio::test]
 async fn problems_health_and_small_answers_go_out_as_they_are() {
     let app = spawn_app();
