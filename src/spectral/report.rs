@@ -7,10 +7,10 @@ use super::iri::{
     IriSegment, IriUnits, LocalizedRoughness, ProfileIri, RoughnessOptions, TrackIri,
 };
 use super::iso8608::{self, Iso8608};
+use super::models;
 use super::profile::Profile;
 use super::psd::{self, PsdOptions, RoadPsd};
 use super::response::{self, FrequencyGrid, Road, SpeedResponse, Speeds, TwoTracks};
-use super::ride::FrequencyModel;
 use super::sweep::{self, SpeedRange, SweepRow};
 use super::time::drive::{self, TimeDomainOptions, TimeRoad};
 use super::vehicle::{modes, Mode, Model, Parameters};
@@ -278,7 +278,7 @@ pub fn analyze(
     }
     let system = vehicle.system();
     let modes = modes::modes(&system)?;
-    let model = FrequencyModel::new(system, &options.frequency.frequencies());
+    let model = models::frequency_model(system, &options.frequency.frequencies());
     // A vehicle on axles runs its left wheels on the first track and its right wheels on the
     // second; the half-car, and any vehicle on one track, on the (mean) PSD.
     let two_tracks = (model.system().roll && tracks.len() >= 2)
