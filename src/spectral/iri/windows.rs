@@ -171,21 +171,6 @@ struct Areas {
 }
 
 impl Areas {
-    #[inline]
-    fn feed(&mut self, s: usize, c: f64) {
-        if c > self.threshold {
-            match &mut self.open {
-                Some((_, last, max)) => {
-                    *last = s;
-                    *max = max.max(c);
-                }
-                None => self.open = Some((s, s, c)),
-            }
-        } else if self.open.is_some() {
-            self.close();
-        }
-    }
-
     fn close(&mut self) {
         if let Some((first, last, max)) = self.open.take() {
             self.count += 1;
@@ -248,17 +233,34 @@ impl Windows {
         }
         let scale = 1000.0 / k as f64;
         let windows = n - k + 1;
-        for j in 0..windows {
-            let c = (self.prefix[j + k] - self.prefix[j]) * scale;
-            let s = self.base + j;
-            if let Some(a) = &mut self.areas {
-                a.feed(s, c);
-            }
-            if let Some((every, next, values)) = &mut self.series {
-                if s == *next {
-                    values.push((s, c));
-                    *next += *every;
+        let prefix = &self.prefix;
+        let mean = |j: usize| (prefix[j + k] - prefix[j]) * scale;
+        if let Some(a) = &mut self.areas {
+            // The open area in locals over the block: kept in `a` it went through memory at
+            // every window start (a load and a store on one chain).
+            let mut open = a.open.take();
+            for j in 0..windows {
+                let (c, s) = (mean(j), self.base + j);
+                if c > a.threshold {
+                    match &mut open {
+                        Some((_, last, max)) => {
+                            *last = s;
+                            *max = max.max(c);
+                        }
+                        None => open = Some((s, s, c)),
+                    }
+                } else if open.is_some() {
+                    a.open = open.take();
+                    a.close();
                 }
+            }
+            a.open = open;
+        }
+        if let Some((every, next, values)) = &mut self.series {
+            // Only the window starts the series takes.
+            while *next < self.base + windows {
+                values.push((*next, mean(*next - self.base)));
+                *next += *every;
             }
         }
         self.buf.drain(..windows);
