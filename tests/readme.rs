@@ -233,3 +233,29 @@ fn the_time_domain_page_states_the_constants_the_code_uses() {
         );
     }
 }
+
+#[test]
+fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
+    use ridespec::http::compress::{
+        gzip::BLOCK_BYTES, BROTLI_QUALITY, GZIP_LEVEL, GZIP_LITERALS_FROM_BYTES,
+        MIN_COMPRESS_BYTES, STATIC_ENTRIES, ZSTD_LEVEL,
+    };
+    let text = page("docs/compression.md")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for phrase in [
+        format!("`MIN_COMPRESS_BYTES` = {} KiB", MIN_COMPRESS_BYTES / 1024),
+        format!("`STATIC_ENTRIES` = {STATIC_ENTRIES} entries"),
+        format!("(`ZSTD_LEVEL` = {ZSTD_LEVEL},"),
+        format!("**br {BROTLI_QUALITY}**"),
+        format!("**gzip {GZIP_LEVEL} below {} KiB", GZIP_LITERALS_FROM_BYTES / 1024),
+        format!("**gzip: literals only from {} KiB**", GZIP_LITERALS_FROM_BYTES / 1024),
+        format!("each block of {} KiB (`BLOCK_BYTES`)", BLOCK_BYTES / 1024),
+    ] {
+        assert!(
+            text.contains(&phrase),
+            "docs/compression.md lacks {phrase:?}"
+        );
+    }
+}

@@ -9,7 +9,8 @@
 //!   when `identity;q=0` (or `*;q=0`) refuses it and nothing else is acceptable, and that is what
 //!   this service does: an answer the client may decline beats a 406 it cannot.
 //! * [`Encoded::new`] compresses a body at the levels [`ZSTD_LEVEL`], [`BROTLI_QUALITY`] and
-//!   [`GZIP_LEVEL`] (chosen by measuring ratio against CPU on the 201 KB answer of a 20 k-sample
+//!   [`GZIP_LEVEL`], gzip as literals only ([`gzip`]) from [`GZIP_LITERALS_FROM_BYTES`]
+//!   (chosen by measuring ratio against CPU on the 201 KB answer of a 20 k-sample
 //!   profile: docs/compression.md), or leaves it as it is under [`MIN_COMPRESS_BYTES`]. Handlers
 //!   call it inside [`Compute::run`](super::compute::Compute::run), with the analysis: the
 //!   compression is CPU work behind the same semaphore and admission queue, so the async workers
