@@ -185,3 +185,17 @@ fn the_member_has_gzip_s_header_and_trailer() {
     // The empty body: a final empty stored block.
     assert_eq!(gzip(&[])[10..15], [1, 0, 0, 0xff, 0xff]);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Any bytes, from an alphabet of 1 to 256 symbols, decode to themselves.
+    #[test]
+    fn any_bytes_decode_to_themselves(
+        seed in 0u64..u64::MAX,
+        len in 0usize..3 * BLOCK_BYTES,
+        symbols in 1usize..=256,
+    ) {
+        let alphabet: Vec<u8> = (0..symbols).map(|s| s as u8).collect();
+        round_trip(&bytes(seed, len, &alphabet));
+    }
+}
