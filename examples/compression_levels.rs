@@ -46,6 +46,9 @@ fn zstd_huffman(body: &[u8], level: i32) -> Vec<u8> {
             let mut c = zstd::bulk::Compressor::new(level).unwrap();
             c.set_parameter(CParameter::LiteralCompressionMode(ParamSwitch::Enable))
                 .unwrap();
+            if let Ok(h) = std::env::var("ZSTD_HASH_LOG") {
+                c.set_parameter(CParameter::HashLog(h.parse().unwrap())).unwrap();
+            }
             contexts.push((level, c));
         }
         let (_, c) = contexts.iter_mut().find(|(l, _)| *l == level).unwrap();
@@ -101,7 +104,7 @@ fn main() {
             ),
             (
                 "zstd, Huffman literals, context kept",
-                vec![-30, -20, -15, -10, -7, -5, -3, -1, 1, 2],
+                vec![-1000, -200, -100, -50, -30, -20, -15, -10, -7, -5, -3, -1, 1, 2],
                 &zstd_huffman,
             ),
             ("br", vec![0, 1, 2, 3, 4, 5, 6, 9, 11], &|b, l| {

@@ -53,6 +53,11 @@ pub const ZSTD_LEVEL: i32 = -7;
 /// them as they are, and a report is mostly literals: digits).
 pub const ZSTD_HUFFMAN_LITERALS: bool = true;
 
+/// log2 of zstd's match-finding hash table's entries: 4 096, 16 KiB, within a core's L1 data
+/// cache (the analysis before it has run through the caches). The report's ratio stays level
+/// -7's (2.31, against 2.30 at zstd's choice for its size, 2^14 entries; docs/compression.md).
+pub const ZSTD_HASH_LOG: u32 = 12;
+
 /// Brotli's quality (0..=11).
 pub const BROTLI_QUALITY: u32 = 1;
 
@@ -251,6 +256,7 @@ fn zstd_context() -> std::io::Result<zstd::bulk::Compressor<'static>> {
     if ZSTD_HUFFMAN_LITERALS {
         c.set_parameter(CParameter::LiteralCompressionMode(ParamSwitch::Enable))?;
     }
+    c.set_parameter(CParameter::HashLog(ZSTD_HASH_LOG))?;
     Ok(c)
 }
 
