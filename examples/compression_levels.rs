@@ -32,7 +32,7 @@ fn zstd(body: &[u8], level: i32) -> Vec<u8> {
 }
 
 /// zstd with its context made once and kept for every compression (as the service does, one
-/// a worker thread), and its literals Huffman-coded whatever the level: zstd's fast (negative)
+/// a worker thread), its hash table the service's size, and its literals Huffman-coded whatever the level: zstd's fast (negative)
 /// levels otherwise store them as they are, and the report's digits are mostly literals.
 fn zstd_huffman(body: &[u8], level: i32) -> Vec<u8> {
     use std::cell::RefCell;
@@ -46,8 +46,13 @@ fn zstd_huffman(body: &[u8], level: i32) -> Vec<u8> {
             let mut c = zstd::bulk::Compressor::new(level).unwrap();
             c.set_parameter(CParameter::LiteralCompressionMode(ParamSwitch::Enable))
                 .unwrap();
-            if let Ok(h) = std::env::var("ZSTD_HASH_LOG") {
-                c.set_parameter(CParameter::HashLog(h.parse().unwrap())).unwrap();
+            // The service's table size, or ZSTD_HASH_LOG's (0: zstd's choice for the size).
+            let hash_log = std::env::var("ZSTD_HASH_LOG")
+                .map_or(ridespec::http::compress::ZSTD_HASH_LOG, |h| {
+                    h.parse().expect("ZSTD_HASH_LOG: a number")
+                });
+            if hash_log > 0 {
+                c.set_parameter(CParameter::HashLog(hash_log)).unwrap();
             }
             contexts.push((level, c));
         }
@@ -104,7 +109,9 @@ fn main() {
             ),
             (
                 "zstd, Huffman literals, context kept",
-                vec![-1000, -200, -100, -50, -30, -20, -15, -10, -7, -5, -3, -1, 1, 2],
+                vec![
+                    -1000, -200, -100, -50, -30, -20, -15, -10, -7, -5, -3, -1, 1, 2,
+                ],
                 &zstd_huffman,
             ),
             ("br", vec![0, 1, 2, 3, 4, 5, 6, 9, 11], &|b, l| {

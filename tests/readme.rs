@@ -249,8 +249,14 @@ fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
         format!("`STATIC_ENTRIES` = {STATIC_ENTRIES} entries"),
         format!("(`ZSTD_LEVEL` = {ZSTD_LEVEL},"),
         format!("**br {BROTLI_QUALITY}**"),
-        format!("**gzip {GZIP_LEVEL} below {} KiB", GZIP_LITERALS_FROM_BYTES / 1024),
-        format!("**gzip: literals only from {} KiB**", GZIP_LITERALS_FROM_BYTES / 1024),
+        format!(
+            "**gzip {GZIP_LEVEL} below {} KiB",
+            GZIP_LITERALS_FROM_BYTES / 1024
+        ),
+        format!(
+            "**gzip: literals only from {} KiB**",
+            GZIP_LITERALS_FROM_BYTES / 1024
+        ),
         format!("each block of {} KiB (`BLOCK_BYTES`)", BLOCK_BYTES / 1024),
     ] {
         assert!(
