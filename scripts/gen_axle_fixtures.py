@@ -13,7 +13,8 @@ numpy/scipy as the independent oracle (venv as in tests/fixtures/README.md).
   scipy.special.kv and scipy.special.gamma, and every output's PSD as the full double sum
   T S T^H (no factorisation); RMS by the trapezoid rule; DLC, road stress factor 1 + 6 DLC^2 + 3 DLC^4.
 * The preset eom-full-car's undamped natural frequencies (numpy.linalg.eigvals of M^-1 K).
-* gamma(x) at several x and w against scipy.special.kv.
+* gamma(x) at several x and w against scipy.special.kv, and for w = 2 (x K_1(x), which ridespec
+  evaluates on its own) at 600 log-spaced x from 1e-60 to 700 against scipy.special.k1.
 * Two correlated tracks and scipy.signal.csd(right, left), scipy.signal.welch of each.
 """
 import json
@@ -215,6 +216,8 @@ def main():
     xs = [0.0, 1e-3, 0.1, 0.5, 1.0, 1.2572, 2.0, 5.0, 20.0, 60.0]
     coherence = [{"waviness": w, "x": xs, "gamma": gamma_iso(w / 2, xs).tolist()}
                  for w in (2.0, 2.5, 3.0, 1.5)]
+    xk1 = np.concatenate([np.geomspace(1e-60, 699.9, 600), [2.0, 4.0, 12.0]])
+    coherence_w2 = {"x": xk1.tolist(), "gamma": (xk1 * scipy.special.k1(xk1)).tolist()}
 
     rng = np.random.default_rng(19)
     nsamp, dx = 6000, 0.25
@@ -234,6 +237,7 @@ def main():
         "model_roads": cases,
         "eom_full_car_undamped_hz": eom_hz,
         "coherence": coherence,
+        "coherence_w2": coherence_w2,
         "tracks": {"spacing_m": dx, "nperseg": nperseg, "left": left.tolist(), "right": right.tolist(),
                    "frequency_cpm": fr.tolist(), "csd_re": pxy.real.tolist(), "csd_im": pxy.imag.tolist(),
                    "welch_left": pll.tolist(), "welch_right": prr.tolist()},

@@ -327,6 +327,12 @@ fn the_isotropic_coherence_is_scipy_s() {
             assert_close(format_args!("gamma_{w}({x})"), got, want, 1e-12, 1e-300);
         }
     }
+    // w = 2, x K_1(x), which has its own evaluation: densely from 1e-60 to 700.
+    let w2 = &fixture()["coherence_w2"];
+    for (x, want) in floats(&w2["x"]).into_iter().zip(floats(&w2["gamma"])) {
+        let got = coherence::isotropic(1.0, x);
+        assert_close(format_args!("gamma_2({x})"), got, want, 1e-12, 1e-300);
+    }
     // SPEC §4: gamma = 0.5 at x = 1.2572 for w = 2.
     assert_close("half", coherence::isotropic(1.0, 1.2572), 0.5, 1e-4, 0.0);
 }
