@@ -149,6 +149,10 @@ pub struct RoadInput<'a> {
     /// each track's PSD (one or two), taken once rather than at every read.
     ln_bins: Vec<f64>,
     ln_psd: [Vec<f64>; 2],
+    /// A model road read by a vehicle on axles on several lines: per grid point (f, G_d(n0)
+    /// (f / n0)^-w), found at the first speed, so that S_u = that times V^(w - 1) costs one
+    /// power per speed rather than one per point.
+    model_su: std::sync::OnceLock<Vec<(f64, f64)>>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -269,7 +273,23 @@ impl<'a> RoadInput<'a> {
             coherence,
             ln_bins,
             ln_psd,
+            model_su: std::sync::OnceLock::new(),
         }
+    }
+
+    /// For a model road, S_u at each of `freqs` (Hz) is `factor[p] * speed_factor(V)`; see
+    /// [`Self::model_su`].
+    fn model_su_factors(&self, freqs: &[f64]) -> Option<(&[(f64, f64)], f64)> {
+        let InputKind::Model { gd_n0_m3, waviness } = self.kind else {
+            return None;
+        };
+        let factors = self.model_su.get_or_init(|| {
+            freqs
+                .iter()
+                .map(|&f| (f, gd_n0_m3 * (f / N0_CPM).powf(-waviness)))
+                .collect()
+        });
+        Some((factors, waviness - 1.0))
     }
 
     /// Whether there is no road.
@@ -277,17 +297,25 @@ impl<'a> RoadInput<'a> {
         matches!(self.kind, InputKind::None)
     }
 
-    /// The reported S_u(f) at speed V (m/s), with the factored spectral matrix written into `c`
-    /// (reused across points: a one-line road writes one weight, not the whole table); `None`
-    /// where the road does not say.
-    fn at(&self, speed_mps: f64, f_hz: f64, c: &mut Components) -> Option<f64> {
+    /// The reported S_u(f) at speed V (m/s), with the spectral matrix written into `c` (reused
+    /// across points: a one-line road writes one weight, not the whole table), and factored into
+    /// components where `factor`; `None` where the road does not say.
+    /// `su`, where given, is the model road's S_u found by the caller.
+    fn at(
+        &self,
+        speed_mps: f64,
+        f_hz: f64,
+        c: &mut Components,
+        factor: bool,
+        su: Option<f64>,
+    ) -> Option<f64> {
         let n = f_hz / speed_mps;
         let lines = self.line_y.len();
         c.count = 1;
         match self.kind {
             InputKind::None => None,
             InputKind::Model { gd_n0_m3, waviness } => {
-                let su = gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps;
+                let su = su.unwrap_or_else(|| gd_n0_m3 * (n / N0_CPM).powf(-waviness) / speed_mps);
                 if lines == 1 {
                     c.weight[0] = su;
                     return Some(su);
@@ -301,7 +329,9 @@ impl<'a> RoadInput<'a> {
                 for (cell, &k) in c.s.iter_mut().zip(index) {
                     *cell = Complex64::from(su * c.gamma[k]);
                 }
-                ldl(lines, c);
+                if factor {
+                    ldl(lines, c);
+                }
                 Some(su)
             }
             InputKind::Measured(psd, bins) => {
@@ -334,7 +364,9 @@ impl<'a> RoadInput<'a> {
                 c.s[3] = gr.into();
                 c.s[1] = cross;
                 c.s[2] = cross.conj();
-                ldl(2, c);
+                if factor {
+                    ldl(2, c);
+                }
                 Some(0.5 * (gl + gr))
             }
         }
@@ -383,6 +415,97 @@ fn ldl(lines: usize, c: &mut Components) {
                 std::cmp::Ordering::Equal => None,
                 std::cmp::Ordering::Greater => Some(l[line * lines + k]),
             };
+        }
+    }
+}
+
+/// One grid point of a vehicle on axles on several lines, for [`Lines::outputs`].
+struct Lines<'a> {
+    /// Each line's receptance of every DOF (its wheels driven with their delays), line l at
+    /// `by_line[l * n..(l + 1) * n]`.
+    by_line: &'a [Complex64],
+    n: usize,
+    /// The road's spectral matrix between the lines (row-major); `real`: a model road's, whose
+    /// coherence is real.
+    s: &'a [Complex64],
+    real: bool,
+    line_of_wheel: &'a [usize],
+    phase: &'a [Option<Complex64>],
+    tyre: &'a [Complex64],
+    w2: f64,
+    wk2: f64,
+    we2: f64,
+}
+
+impl Lines<'_> {
+    /// sum_ij b_i b_j^* S_ij: the PSD of an output whose response to a unit input on line i is
+    /// b_i, clipped at 0 where rounding takes it below (S is positive semi-definite).
+    #[inline(always)]
+    fn form<const L: usize>(&self, b: &[Complex64; L]) -> f64 {
+        let s = &self.s[..L * L];
+        let mut q = 0.0;
+        for i in 0..L {
+            let mut off = 0.0;
+            for j in i + 1..L {
+                let (re, im) = (
+                    b[i].re * b[j].re + b[i].im * b[j].im,
+                    b[i].im * b[j].re - b[i].re * b[j].im,
+                );
+                let sij = s[i * L + j];
+                off += if self.real {
+                    sij.re * re
+                } else {
+                    sij.re * re - sij.im * im
+                };
+            }
+            q += s[i * L + i].re * b[i].norm_sqr() + 2.0 * off;
+        }
+        q.max(0.0)
+    }
+
+    /// `value` of each line's receptance, zero past the road's lines.
+    #[inline(always)]
+    fn each_line<const L: usize>(
+        &self,
+        value: impl Fn(&[Complex64]) -> Complex64,
+    ) -> [Complex64; L] {
+        let mut b = [Complex64::ZERO; L];
+        for (b, r) in b.iter_mut().zip(self.by_line.chunks_exact(self.n)) {
+            *b = value(r);
+        }
+        b
+    }
+
+    /// Every output's PSD at this point into `g` (`L` lines, at most [`MAX_LINES`]; the lines past
+    /// the road's are left out): each output's responses to the lines and their quadratic form,
+    /// one pass over the outputs, no factorisation of S.
+    fn outputs<const L: usize>(&self, system: &System, layout: &Layout, seat: Seat, g: &mut [f64]) {
+        let w2 = self.w2;
+        let bz = self.each_line::<L>(|r| r[0] * -w2);
+        let bth = self.each_line::<L>(|r| r[1] * -w2);
+        let bph = self.each_line::<L>(|r| r[2] * -w2);
+        let mut bseat = [Complex64::ZERO; L];
+        for l in 0..L {
+            bseat[l] = bz[l] + bth[l] * seat.x_m + bph[l] * seat.y_m;
+        }
+        let (qz, qth, qph) = (self.form(&bz), self.form(&bth), self.form(&bph));
+        g[Layout::VERTICAL] = qz;
+        g[Layout::PITCH] = qth;
+        g[Layout::ROLL] = qph;
+        g[Layout::WEIGHTED_SEAT] = self.wk2 * self.form(&bseat);
+        g[Layout::WEIGHTED_PITCH] = self.we2 * qth;
+        g[Layout::WEIGHTED_ROLL] = self.we2 * qph;
+        for (w, wheel) in system.wheels.iter().enumerate() {
+            // The tyre's force: its impedance times the road under the wheel less the wheel's
+            // motion.
+            let mut b = self.each_line::<L>(|r| -r[wheel.dof]);
+            b[self.line_of_wheel[w]] += self.phase[w].unwrap_or(Complex64::ONE);
+            for b in &mut b {
+                *b *= self.tyre[w];
+            }
+            g[layout.force(w)] = self.form(&b);
+            let b = self.each_line::<L>(|r| wheel.travel.iter().map(|&(dof, c)| r[dof] * c).sum());
+            g[layout.travel(w)] = self.form(&b);
         }
     }
 }
@@ -482,6 +605,24 @@ pub fn speed_figures(
     let mut in_phase = vec![Complex64::ZERO; n];
     let mut by_line = vec![Complex64::ZERO; road.line_y.len() * n];
     let mut comps = Components::new(road.line_y.len());
+    // A vehicle on axles on more than one line: each output's PSD as the quadratic form of its
+    // responses to the lines (one pass over the outputs, no factorisation), rather than a pass
+    // per component of the factored matrix. The half-car keeps the components (its answers are
+    // the golden files').
+    let by_form = system.kind == Kind::Axles && road.line_y.len() > 1;
+    let lines = road.line_y.len();
+    let wheels_of_line: Vec<Vec<usize>> = (0..lines)
+        .map(|line| {
+            (0..wheels)
+                .filter(|&w| road.line_of_wheel[w] == line)
+                .collect()
+        })
+        .collect();
+    let model_su = by_form
+        .then(|| road.model_su_factors(&model.freqs))
+        .flatten()
+        .map(|(factors, power)| (factors, speed_mps.powf(power)));
+    let real = matches!(road.kind, InputKind::Model { .. });
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
@@ -500,8 +641,12 @@ pub fn speed_figures(
         let combine = |inputs: &[Option<Complex64>], out: &mut [Complex64]| {
             sum_into(inputs.iter().copied().zip(h.chunks_exact(n)), out)
         };
-        let road_here = road.at(speed_mps, f_hz, &mut comps);
         let single_line = road.line_y.len() == 1;
+        let su = model_su.and_then(|(factors, v)| {
+            let (f, a) = factors.get(p)?;
+            (*f == f_hz).then_some(a * v)
+        });
+        let road_here = road.at(speed_mps, f_hz, &mut comps, !by_form, su);
         // The in-phase unit input: the inertance, and the one road component of a one-line road.
         if spectra || single_line {
             combine(&phase, &mut in_phase);
@@ -537,13 +682,39 @@ pub fn speed_figures(
         // Each line's receptance: the wheels on it driven with their delays, summed once, so
         // that a component is a combination of lines, not of wheels.
         if !single_line {
-            for (line, out) in by_line.chunks_exact_mut(n).enumerate() {
-                let on_line = (0..wheels).filter(|&w| road.line_of_wheel[w] == line);
-                sum_into(on_line.map(|w| (phase[w], &h[w * n..(w + 1) * n])), out);
+            for (on_line, out) in wheels_of_line.iter().zip(by_line.chunks_exact_mut(n)) {
+                let on_line = on_line.iter().map(|&w| (phase[w], &h[w * n..(w + 1) * n]));
+                sum_into(on_line, out);
             }
         }
         g.fill(0.0);
-        for k in 0..comps.count {
+        if by_form {
+            let at = Lines {
+                by_line: &by_line,
+                n,
+                s: &comps.s,
+                real,
+                line_of_wheel: &road.line_of_wheel,
+                phase: &phase,
+                tyre,
+                w2,
+                wk2: model.wk2[p],
+                we2: model.we2[p],
+            };
+            match lines {
+                2 => at.outputs::<2>(system, &layout, seat, &mut g),
+                3 => at.outputs::<3>(system, &layout, seat, &mut g),
+                4 => at.outputs::<4>(system, &layout, seat, &mut g),
+                5 => at.outputs::<5>(system, &layout, seat, &mut g),
+                6 => at.outputs::<6>(system, &layout, seat, &mut g),
+                7 => at.outputs::<7>(system, &layout, seat, &mut g),
+                8 => at.outputs::<8>(system, &layout, seat, &mut g),
+                9 => at.outputs::<9>(system, &layout, seat, &mut g),
+                _ => at.outputs::<MAX_LINES>(system, &layout, seat, &mut g),
+            }
+        }
+        let components = if by_form { 0 } else { comps.count };
+        for k in 0..components {
             let s = comps.weight[k];
             if s == 0.0 {
                 continue;
