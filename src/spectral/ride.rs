@@ -463,48 +463,57 @@ impl Lines<'_> {
         q.max(0.0)
     }
 
-    /// `value` of each line's receptance, zero past the road's lines.
-    #[inline(always)]
-    fn each_line<const L: usize>(
-        &self,
-        value: impl Fn(&[Complex64]) -> Complex64,
-    ) -> [Complex64; L] {
-        let mut b = [Complex64::ZERO; L];
-        for (b, r) in b.iter_mut().zip(self.by_line.chunks_exact(self.n)) {
-            *b = value(r);
-        }
-        b
-    }
-
-    /// Every output's PSD at this point into `g` (`L` lines, at most [`MAX_LINES`]; the lines past
-    /// the road's are left out): each output's responses to the lines and their quadratic form,
+    /// Every output's PSD at this point into `g` (`L` lines: the road's), with `by_dof` scratch
+    /// of at least n L values: each output's responses to the lines and their quadratic form,
     /// one pass over the outputs, no factorisation of S.
-    fn outputs<const L: usize>(&self, system: &System, layout: &Layout, seat: Seat, g: &mut [f64]) {
-        let w2 = self.w2;
-        let bz = self.each_line::<L>(|r| r[0] * -w2);
-        let bth = self.each_line::<L>(|r| r[1] * -w2);
-        let bph = self.each_line::<L>(|r| r[2] * -w2);
+    fn outputs<const L: usize>(
+        &self,
+        system: &System,
+        layout: &Layout,
+        seat: Seat,
+        by_dof: &mut [Complex64],
+        g: &mut [f64],
+    ) {
+        // The receptances line by line of each DOF in turn, so that an output's responses to the
+        // lines are a combination of whole rows.
+        let n = self.n;
+        let by_dof = &mut by_dof[..n * L];
+        for (l, r) in self.by_line.chunks_exact(n).enumerate() {
+            for (j, &x) in r.iter().enumerate() {
+                by_dof[j * L + l] = x;
+            }
+        }
+        let row = |j: usize| -> [Complex64; L] { by_dof[j * L..(j + 1) * L].try_into().unwrap() };
+        let (z, th, ph) = (row(0), row(1), row(2));
         let mut bseat = [Complex64::ZERO; L];
         for l in 0..L {
-            bseat[l] = bz[l] + bth[l] * seat.x_m + bph[l] * seat.y_m;
+            bseat[l] = z[l] + th[l] * seat.x_m + ph[l] * seat.y_m;
         }
-        let (qz, qth, qph) = (self.form(&bz), self.form(&bth), self.form(&bph));
+        // Each acceleration is -omega^2 times its displacement: omega^4 times the form.
+        let w4 = self.w2 * self.w2;
+        let (qz, qth, qph) = (w4 * self.form(&z), w4 * self.form(&th), w4 * self.form(&ph));
         g[Layout::VERTICAL] = qz;
         g[Layout::PITCH] = qth;
         g[Layout::ROLL] = qph;
-        g[Layout::WEIGHTED_SEAT] = self.wk2 * self.form(&bseat);
+        g[Layout::WEIGHTED_SEAT] = self.wk2 * w4 * self.form(&bseat);
         g[Layout::WEIGHTED_PITCH] = self.we2 * qth;
         g[Layout::WEIGHTED_ROLL] = self.we2 * qph;
         for (w, wheel) in system.wheels.iter().enumerate() {
             // The tyre's force: its impedance times the road under the wheel less the wheel's
-            // motion.
-            let mut b = self.each_line::<L>(|r| -r[wheel.dof]);
-            b[self.line_of_wheel[w]] += self.phase[w].unwrap_or(Complex64::ONE);
+            // motion (|impedance|^2 times the form of the deflection).
+            let mut b = row(wheel.dof);
             for b in &mut b {
-                *b *= self.tyre[w];
+                *b = -*b;
             }
-            g[layout.force(w)] = self.form(&b);
-            let b = self.each_line::<L>(|r| wheel.travel.iter().map(|&(dof, c)| r[dof] * c).sum());
+            b[self.line_of_wheel[w]] += self.phase[w].unwrap_or(Complex64::ONE);
+            g[layout.force(w)] = self.tyre[w].norm_sqr() * self.form(&b);
+            let mut b = [Complex64::ZERO; L];
+            for &(dof, c) in &wheel.travel {
+                let r = row(dof);
+                for l in 0..L {
+                    b[l] += r[l] * c;
+                }
+            }
             g[layout.travel(w)] = self.form(&b);
         }
     }
@@ -605,6 +614,7 @@ pub fn speed_figures(
     let mut in_phase = vec![Complex64::ZERO; n];
     let mut by_line = vec![Complex64::ZERO; road.line_y.len() * n];
     let mut comps = Components::new(road.line_y.len());
+    let mut by_dof = vec![Complex64::ZERO; road.line_y.len() * n];
     // A vehicle on axles on more than one line: each output's PSD as the quadratic form of its
     // responses to the lines (one pass over the outputs, no factorisation), rather than a pass
     // per component of the factored matrix. The half-car keeps the components (its answers are
@@ -702,15 +712,15 @@ pub fn speed_figures(
                 we2: model.we2[p],
             };
             match lines {
-                2 => at.outputs::<2>(system, &layout, seat, &mut g),
-                3 => at.outputs::<3>(system, &layout, seat, &mut g),
-                4 => at.outputs::<4>(system, &layout, seat, &mut g),
-                5 => at.outputs::<5>(system, &layout, seat, &mut g),
-                6 => at.outputs::<6>(system, &layout, seat, &mut g),
-                7 => at.outputs::<7>(system, &layout, seat, &mut g),
-                8 => at.outputs::<8>(system, &layout, seat, &mut g),
-                9 => at.outputs::<9>(system, &layout, seat, &mut g),
-                _ => at.outputs::<MAX_LINES>(system, &layout, seat, &mut g),
+                2 => at.outputs::<2>(system, &layout, seat, &mut by_dof, &mut g),
+                3 => at.outputs::<3>(system, &layout, seat, &mut by_dof, &mut g),
+                4 => at.outputs::<4>(system, &layout, seat, &mut by_dof, &mut g),
+                5 => at.outputs::<5>(system, &layout, seat, &mut by_dof, &mut g),
+                6 => at.outputs::<6>(system, &layout, seat, &mut by_dof, &mut g),
+                7 => at.outputs::<7>(system, &layout, seat, &mut by_dof, &mut g),
+                8 => at.outputs::<8>(system, &layout, seat, &mut by_dof, &mut g),
+                9 => at.outputs::<9>(system, &layout, seat, &mut by_dof, &mut g),
+                _ => at.outputs::<MAX_LINES>(system, &layout, seat, &mut by_dof, &mut g),
             }
         }
         let components = if by_form { 0 } else { comps.count };
