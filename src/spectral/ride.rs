@@ -9,7 +9,10 @@
 //! (§1.14), factored as S = sum_k s_k e_k e_k^H (LDL^H over the road's lines: one line for one
 //! wheel path, left and right for two measured tracks, one per lateral wheel position on an
 //! isotropic model road). Each component drives the wheels with e_k(line) e^(-i omega d_w / V)
-//! and each output's PSD is sum_k s_k |H_r . u_k|^2 (real, >= 0). Every RMS is the sqrt of the
+//! and each output's PSD is sum_k s_k |H_r . u_k|^2 (real, >= 0). A vehicle on axles on more
+//! than one line takes instead each output's responses b_l to the lines and its PSD as the
+//! quadratic form sum_lm b_l b_m^* S_lm (one pass over the outputs, S not factored); the half-car
+//! keeps the components and their bits. Every RMS is the sqrt of the
 //! trapezoid integral over the covered grid points (the whole grid on a model road, the measured
 //! PSD's resolved bins times V on a profile: never extrapolated).
 
@@ -277,8 +280,9 @@ impl<'a> RoadInput<'a> {
         }
     }
 
-    /// For a model road, S_u at each of `freqs` (Hz) is `factor[p] * speed_factor(V)`; see
-    /// [`Self::model_su`].
+    /// For a model road, the per-point factors (f, G_d(n0) (f / n0)^-w) of `freqs` (Hz), found at
+    /// the first call, and the power w - 1: S_u at point p and speed V is factor p times
+    /// V^(w - 1) (see [`Self::model_su`]).
     fn model_su_factors(&self, freqs: &[f64]) -> Option<(&[(f64, f64)], f64)> {
         let InputKind::Model { gd_n0_m3, waviness } = self.kind else {
             return None;
@@ -299,8 +303,8 @@ impl<'a> RoadInput<'a> {
 
     /// The reported S_u(f) at speed V (m/s), with the spectral matrix written into `c` (reused
     /// across points: a one-line road writes one weight, not the whole table), and factored into
-    /// components where `factor`; `None` where the road does not say.
-    /// `su`, where given, is the model road's S_u found by the caller.
+    /// components where `factor`; `None` where the road does not say. `su`, where given, is the
+    /// model road's S_u as the caller found it.
     fn at(
         &self,
         speed_mps: f64,
@@ -720,6 +724,7 @@ pub fn speed_figures(
                 7 => at.outputs::<7>(system, &layout, seat, &mut by_dof, &mut g),
                 8 => at.outputs::<8>(system, &layout, seat, &mut by_dof, &mut g),
                 9 => at.outputs::<9>(system, &layout, seat, &mut by_dof, &mut g),
+                // (MAX_LINES: 10.)
                 _ => at.outputs::<MAX_LINES>(system, &layout, seat, &mut by_dof, &mut g),
             }
         }
