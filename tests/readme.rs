@@ -259,6 +259,10 @@ fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
             GZIP_LITERALS_FROM_BYTES / 1024
         ),
         format!("each block of {} KiB (`BLOCK_BYTES`)", BLOCK_BYTES / 1024),
+        format!(
+            "`KEPT_MODELS` = {} (vehicle, grid) pairs",
+            ridespec::spectral::models::KEPT_MODELS
+        ),
     ] {
         assert!(
             text.contains(&phrase),

@@ -2,7 +2,7 @@
 # Compressed answers at full speed (issue 22): the 20 k-sample CSV (2 km at 0.1 m, 300 KB; its
 # answer is 201 KB of JSON) POSTed to /v1/analyses by wrk, $CONNECTIONS connections for
 # $DURATION s after a 3 s warm-up, with three Accept-Encoding headers, one after the other on the
-# same server:
+# same server, the three in turn $ROUNDS times (ratios within a round, medians over the rounds):
 #   none                     -- wrk, curl;
 #   gzip, deflate            -- Python requests;
 #   gzip, deflate, br, zstd  -- a browser.
@@ -16,11 +16,12 @@
 # The server: the release build, default settings but RIDESPEC_QUEUE so that every connection is
 # admitted (as throughput.sh's admit16). Everything on loopback; every loop bounded.
 #
-# Usage: bench/load/compressed.sh   # PORT=18080 FASTAPI_PORT=18090 DURATION=10 CONNECTIONS=16 FASTAPI=1
+# Usage: bench/load/compressed.sh   # PORT=18080 FASTAPI_PORT=18090 DURATION=10 ROUNDS=3 CONNECTIONS=16 FASTAPI=1
 # Exit status 1 when a target is missed. Results in $OUT/compressed.jsonl.
 source "$(dirname "$0")/common.sh"
 
 DURATION=${DURATION:-10}
+ROUNDS=${ROUNDS:-3}
 CONNECTIONS=${CONNECTIONS:-16}
 THREADS=${THREADS:-2}
 FASTAPI=${FASTAPI:-1}
@@ -79,9 +80,13 @@ print(json.dumps(d))" >>"$RESULTS"
 }
 
 start_server RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
-run none "" "$URL/v1/analyses"
-run requests "gzip, deflate" "$URL/v1/analyses"
-run browser "gzip, deflate, br, zstd" "$URL/v1/analyses"
+# The three headers in turn, ROUNDS times: a ratio is taken within a round (the machine's speed
+# drifts over minutes on a shared host), the figures are the rounds' medians.
+for round in $(seq 1 "$ROUNDS"); do
+    run "none.$round" "" "$URL/v1/analyses"
+    run "requests.$round" "gzip, deflate" "$URL/v1/analyses"
+    run "browser.$round" "gzip, deflate, br, zstd" "$URL/v1/analyses"
+done
 stop_server
 
 if [ "$FASTAPI" = 1 ]; then
@@ -109,7 +114,7 @@ if [ "$FASTAPI" = 1 ]; then
         python3 -c "print($total / $hz)"
     }
     URL_FA=http://127.0.0.1:$FASTAPI_PORT
-    ( URL=$URL_FA; run fastapi "" "$URL_FA/v1/analyses" )
+    ( URL=$URL_FA; run fastapi.1 "" "$URL_FA/v1/analyses" )
     SERVER_PID=
     kill "$FASTAPI_PID"; wait "$FASTAPI_PID" 2>/dev/null || true
     trap - EXIT
@@ -117,31 +122,46 @@ fi
 
 python3 - "$RESULTS" <<'PY'
 import json, sys
-runs = {r["side"]: r for r in map(json.loads, open(sys.argv[1]))}
+from statistics import median
+rounds = {}
+for r in map(json.loads, open(sys.argv[1])):
+    side, n = r["side"].rsplit(".", 1)
+    rounds.setdefault(side, {})[int(n)] = r
 def ok_s(r): return (r["requests"] - r["errors"]["non_2xx_3xx"]) / r["duration_s"]
 def cpu_ms(r): return 1e3 * r["server_cpu_s"] / max(r["requests"] - r["errors"]["non_2xx_3xx"], 1)
-print("| Accept-Encoding | 200s/s | server CPU per 200 | answer bytes | p99 | /healthz max, p99 (n) | errors | load average after |")
-print("| --- | ---: | ---: | ---: | ---: | ---: | --- | --- |")
-for side, r in runs.items():
-    h = r["healthz"]
-    hz = f"{h['max_ms']:.1f}, {h['p99_ms']:.1f} ms ({h['ok']}/{h['n']})" if h["n"] else "-"
-    print(f"| {side}: `{r['accept'] or '(none)'}` | {ok_s(r):.1f} | {cpu_ms(r):.2f} ms | {r['answer_bytes']} | "
-          f"{r['p99_ms']:.1f} ms | {hz} | {r['errors']} | {r['loadavg']} |")
-base = runs["none"]
+print("| Accept-Encoding | round | 200s/s | server CPU per 200 | answer bytes | p99 | /healthz max, p99 (n) | errors | load average after |")
+print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |")
+for side, by_round in rounds.items():
+    for n, r in sorted(by_round.items()):
+        h = r["healthz"]
+        hz = f"{h['max_ms']:.1f}, {h['p99_ms']:.1f} ms ({h['ok']}/{h['n']})" if h["n"] else "-"
+        print(f"| {side}: `{r['accept'] or '(none)'}` | {n} | {ok_s(r):.1f} | {cpu_ms(r):.2f} ms | {r['answer_bytes']} | "
+              f"{r['p99_ms']:.1f} ms | {hz} | {r['errors']} | {r['loadavg']} |")
+base = rounds["none"]
 hits = []
+print(f"medians over {len(base)} rounds:")
 for side in ("requests", "browser"):
-    ratio = ok_s(runs[side]) / ok_s(base)
+    ratios = [ok_s(r) / ok_s(base[n]) for n, r in sorted(rounds[side].items())]
+    ratio = median(ratios)
     hits.append(ratio >= 0.8)
-    print(f"{side} / none: {ratio:.2f} x (target >= 0.8)")
-    h = runs[side]["healthz"]
-    hits.append(h["n"] > 0 and h["ok"] == h["n"] and h["max_ms"] <= 20)
-    print(f"/healthz during {side}: max {h['max_ms']:.1f} ms, {h['ok']}/{h['n']} answered 200 (target <= 20 ms)")
-print(f"CPU per uncompressed 200: {cpu_ms(base):.2f} ms (target <= 1.2 ms)")
-hits.append(cpu_ms(base) <= 1.2)
-if "fastapi" in runs:
-    ratio = ok_s(base) / ok_s(runs["fastapi"])
+    print(f"{side} / none: {ratio:.2f} x (target >= 0.8; rounds {', '.join(f'{x:.2f}' for x in ratios)}); "
+          f"{median(ok_s(r) for r in rounds[side].values()):.1f} 200s/s, "
+          f"{median(cpu_ms(r) for r in rounds[side].values()):.2f} ms of CPU a request")
+    probes = [r["healthz"] for r in rounds[side].values()]
+    worst = max(h["max_ms"] for h in probes if h["n"])
+    ok, n = sum(h["ok"] for h in probes), sum(h["n"] for h in probes)
+    hits.append(n > 0 and ok == n and worst <= 20)
+    print(f"/healthz during {side}: max {worst:.1f} ms, {ok}/{n} answered 200 (target <= 20 ms)")
+cpu = median(cpu_ms(r) for r in base.values())
+rate = median(ok_s(r) for r in base.values())
+print(f"none: {rate:.1f} 200s/s; CPU per uncompressed 200: {cpu:.2f} ms (target <= 1.2 ms; rounds "
+      f"{', '.join(f'{cpu_ms(r):.2f}' for _, r in sorted(base.items()))})")
+hits.append(cpu <= 1.2)
+if "fastapi" in rounds:
+    fa = rounds["fastapi"][1]
+    ratio = rate / ok_s(fa)
     print(f"ridespec / fastapi (no compression): {ratio:.1f} x (target >= 20 x); "
-          f"CPU per request {cpu_ms(runs['fastapi']):.1f} ms vs {cpu_ms(base):.2f} ms")
+          f"CPU per request {cpu_ms(fa):.1f} ms vs {cpu:.2f} ms")
     hits.append(ratio >= 20)
 print("targets:", "met" if all(hits) else "MISSED (some)")
 sys.exit(0 if all(hits) else 1)
