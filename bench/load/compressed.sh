@@ -8,8 +8,8 @@
 #   gzip, deflate, br, zstd  -- a browser.
 # For each: requests/s (200s), server CPU per 200 (utime + stime of /proc/<pid>/stat over the
 # run), the answer's bytes; during the two compressed runs, /healthz probed by curl every 50 ms
-# (its max and p99). Then, unless FASTAPI=0, the FastAPI + numpy/scipy peer (bench/fastapi/) on
-# the same CSV without compression, and the ratio.
+# (its max and p99). Unless FASTAPI=0, each round then runs the FastAPI + numpy/scipy peer
+# (bench/fastapi/, idle beside ridespec until then) on the same CSV without compression.
 # Targets: compressed >= 0.8 x uncompressed requests/s for both headers; CPU per uncompressed
 # request <= 1.2 ms; /healthz max <= 20 ms during the compressed load; >= 20 x the FastAPI peer.
 #
@@ -79,16 +79,8 @@ d['healthz'] = dict(n=len(times), ok=sum(c == '200' for c, _ in probes),
 print(json.dumps(d))" >>"$RESULTS"
 }
 
-start_server RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
-# The three headers in turn, ROUNDS times: a ratio is taken within a round (the machine's speed
-# drifts over minutes on a shared host), the figures are the rounds' medians.
-for round in $(seq 1 "$ROUNDS"); do
-    run "none.$round" "" "$URL/v1/analyses"
-    run "requests.$round" "gzip, deflate" "$URL/v1/analyses"
-    run "browser.$round" "gzip, deflate, br, zstd" "$URL/v1/analyses"
-done
-stop_server
-
+# The FastAPI peer, started first and kept idle beside ridespec: a round runs it after the three
+# headers, so that its ratio is taken within a round like theirs.
 if [ "$FASTAPI" = 1 ]; then
     [ -x "$VENV/bin/uvicorn" ] || { python3 -m venv "$VENV" && "$VENV/bin/pip" install --quiet \
         --disable-pip-version-check -r "$ROOT/bench/fastapi/requirements.txt"; }
@@ -103,22 +95,41 @@ if [ "$FASTAPI" = 1 ]; then
         kill -0 "$FASTAPI_PID" 2>/dev/null || { cat "$OUT/fastapi.log" >&2; exit 1; }
         sleep 0.1
     done
-    # CPU of the uvicorn workers: the children of the master.
-    SERVER_PID=$FASTAPI_PID
-    cpu_s() {
-        local hz total=0 p
-        hz=$(getconf CLK_TCK)
-        for p in $FASTAPI_PID $(pgrep -P "$FASTAPI_PID"); do
-            total=$((total + $(awk '{ print $14 + $15 }' "/proc/$p/stat")))
-        done
-        python3 -c "print($total / $hz)"
-    }
-    URL_FA=http://127.0.0.1:$FASTAPI_PORT
-    ( URL=$URL_FA; run fastapi.1 "" "$URL_FA/v1/analyses" )
-    SERVER_PID=
-    kill "$FASTAPI_PID"; wait "$FASTAPI_PID" 2>/dev/null || true
-    trap - EXIT
 fi
+URL_FA=http://127.0.0.1:$FASTAPI_PORT
+# CPU of the uvicorn workers: the master and its children.
+fastapi_cpu_s() {
+    local hz total=0 p
+    hz=$(getconf CLK_TCK)
+    for p in $FASTAPI_PID $(pgrep -P "$FASTAPI_PID"); do
+        total=$((total + $(awk '{ print $14 + $15 }' "/proc/$p/stat")))
+    done
+    python3 -c "print($total / $hz)"
+}
+
+start_server RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
+if [ "$FASTAPI" = 1 ]; then
+    trap 'stop_server; kill "$FASTAPI_PID" 2>/dev/null; wait "$FASTAPI_PID" 2>/dev/null' EXIT
+fi
+# The three headers in turn, then the peer, ROUNDS times: a ratio is taken within a round (the
+# machine's speed drifts over minutes on a shared host), the figures are the rounds' medians.
+for round in $(seq 1 "$ROUNDS"); do
+    run "none.$round" "" "$URL/v1/analyses"
+    run "requests.$round" "gzip, deflate" "$URL/v1/analyses"
+    run "browser.$round" "gzip, deflate, br, zstd" "$URL/v1/analyses"
+    if [ "$FASTAPI" = 1 ]; then
+        (
+            URL=$URL_FA
+            cpu_s() { fastapi_cpu_s; }
+            run "fastapi.$round" "" "$URL_FA/v1/analyses"
+        )
+    fi
+done
+stop_server
+if [ "$FASTAPI" = 1 ]; then
+    kill "$FASTAPI_PID"; wait "$FASTAPI_PID" 2>/dev/null || true
+fi
+trap - EXIT
 
 python3 - "$RESULTS" <<'PY'
 import json, sys
@@ -158,10 +169,12 @@ print(f"none: {rate:.1f} 200s/s; CPU per uncompressed 200: {cpu:.2f} ms (target 
       f"{', '.join(f'{cpu_ms(r):.2f}' for _, r in sorted(base.items()))})")
 hits.append(cpu <= 1.2)
 if "fastapi" in rounds:
-    fa = rounds["fastapi"][1]
-    ratio = rate / ok_s(fa)
-    print(f"ridespec / fastapi (no compression): {ratio:.1f} x (target >= 20 x); "
-          f"CPU per request {cpu_ms(fa):.1f} ms vs {cpu:.2f} ms")
+    fa = rounds["fastapi"]
+    ratios = [ok_s(base[n]) / ok_s(r) for n, r in sorted(fa.items())]
+    ratio = median(ratios)
+    print(f"ridespec / fastapi (no compression): {ratio:.1f} x (target >= 20 x; rounds "
+          f"{', '.join(f'{x:.1f}' for x in ratios)}); CPU per request "
+          f"{median(cpu_ms(r) for r in fa.values()):.1f} ms vs {cpu:.2f} ms")
     hits.append(ratio >= 20)
 print("targets:", "met" if all(hits) else "MISSED (some)")
 sys.exit(0 if all(hits) else 1)
