@@ -64,6 +64,15 @@ pub const BROTLI_QUALITY: u32 = 1;
 /// Brotli's window, as log2 of its bytes (10..=24): 4 MiB, past the largest answer.
 pub const BROTLI_WINDOW_LOG2: u32 = 22;
 
+/// deflate's level (0..=9) for gzip answers under [`GZIP_LITERALS_FROM_BYTES`] (and every static
+/// answer, compressed once): where the matches of markup (a chart's SVG, the page) pay.
+pub const GZIP_LEVEL: u32 = 1;
+
+/// From this size a gzip answer computed per request is literals only, Huffman-coded per block
+/// ([`gzip::gzip`]): a report's digits compress by their entropy coding, and deflate's match
+/// search at level 1 cost six times as much for 5 % fewer bytes (docs/compression.md).
+pub const GZIP_LITERALS_FROM_BYTES: usize = 64 * 1024;
+
 /// How many compressed static answers (path and coding) are kept at most; past it, one is
 /// compressed for each request (still in the bounded work) and not kept.
 pub const STATIC_ENTRIES: usize = 64;
@@ -182,15 +191,6 @@ impl<S: Send + Sync> FromRequestParts<S> for AcceptEncoding {
         Ok(AcceptEncoding(negotiate(&parts.headers)))
     }
 }
-
-/// deflate's level (0..=9) for gzip answers under [`GZIP_LITERALS_FROM_BYTES`] (and every static
-/// answer, compressed once): where the matches of markup (a chart's SVG, the page) pay.
-pub const GZIP_LEVEL: u32 = 1;
-
-/// From this size a gzip answer computed per request is literals only, Huffman-coded per block ([`gzip::gzip`]): a
-/// report's digits compress by their entropy coding, and deflate's match search at level 1 cost
-/// six times as much for 5 % fewer bytes (docs/compression.md).
-pub const GZIP_LITERALS_FROM_BYTES: usize = 64 * 1024;
 
 /// `body` in `coding` at this service's level for it.
 ///

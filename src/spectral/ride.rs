@@ -22,9 +22,12 @@ use super::psd::{RoadPsd, N0_CPM};
 use super::response::{bin_below, interpolate_logged, logs_within, resolved_bins, Road, TwoTracks};
 use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
 use super::vehicle::{Kind, System, Track};
+use lines::Lines;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
+
+mod lines;
 
 /// Most lines (distinct wheel paths or lateral positions) a road can drive.
 pub const MAX_LINES: usize = 10;
@@ -423,106 +426,6 @@ fn ldl(lines: usize, c: &mut Components) {
     }
 }
 
-/// One grid point of a vehicle on axles on several lines, for [`Lines::outputs`].
-struct Lines<'a> {
-    /// Each line's receptance of every DOF (its wheels driven with their delays), line l at
-    /// `by_line[l * n..(l + 1) * n]`.
-    by_line: &'a [Complex64],
-    n: usize,
-    /// The road's spectral matrix between the lines (row-major); `real`: a model road's, whose
-    /// coherence is real.
-    s: &'a [Complex64],
-    real: bool,
-    line_of_wheel: &'a [usize],
-    phase: &'a [Option<Complex64>],
-    tyre: &'a [Complex64],
-    w2: f64,
-    wk2: f64,
-    we2: f64,
-}
-
-impl Lines<'_> {
-    /// sum_ij b_i b_j^* S_ij: the PSD of an output whose response to a unit input on line i is
-    /// b_i, clipped at 0 where rounding takes it below (S is positive semi-definite).
-    #[inline(always)]
-    fn form<const L: usize>(&self, b: &[Complex64; L]) -> f64 {
-        let s = &self.s[..L * L];
-        let mut q = 0.0;
-        for i in 0..L {
-            let mut off = 0.0;
-            for j in i + 1..L {
-                let (re, im) = (
-                    b[i].re * b[j].re + b[i].im * b[j].im,
-                    b[i].im * b[j].re - b[i].re * b[j].im,
-                );
-                let sij = s[i * L + j];
-                off += if self.real {
-                    sij.re * re
-                } else {
-                    sij.re * re - sij.im * im
-                };
-            }
-            q += s[i * L + i].re * b[i].norm_sqr() + 2.0 * off;
-        }
-        q.max(0.0)
-    }
-
-    /// Every output's PSD at this point into `g` (`L` lines: the road's), with `by_dof` scratch
-    /// of at least n L values: each output's responses to the lines and their quadratic form,
-    /// one pass over the outputs, no factorisation of S.
-    fn outputs<const L: usize>(
-        &self,
-        system: &System,
-        layout: &Layout,
-        seat: Seat,
-        by_dof: &mut [Complex64],
-        g: &mut [f64],
-    ) {
-        // The receptances line by line of each DOF in turn, so that an output's responses to the
-        // lines are a combination of whole rows.
-        let n = self.n;
-        let by_dof = &mut by_dof[..n * L];
-        for (l, r) in self.by_line.chunks_exact(n).enumerate() {
-            for (j, &x) in r.iter().enumerate() {
-                by_dof[j * L + l] = x;
-            }
-        }
-        let row = |j: usize| -> [Complex64; L] { by_dof[j * L..(j + 1) * L].try_into().unwrap() };
-        let (z, th, ph) = (row(0), row(1), row(2));
-        let mut bseat = [Complex64::ZERO; L];
-        for l in 0..L {
-            bseat[l] = z[l] + th[l] * seat.x_m + ph[l] * seat.y_m;
-        }
-        // Each acceleration is -omega^2 times its displacement: omega^4 times the form.
-        let w4 = self.w2 * self.w2;
-        let (qz, qth, qph) = (w4 * self.form(&z), w4 * self.form(&th), w4 * self.form(&ph));
-        g[Layout::VERTICAL] = qz;
-        g[Layout::PITCH] = qth;
-        g[Layout::ROLL] = qph;
-        g[Layout::WEIGHTED_SEAT] = self.wk2 * w4 * self.form(&bseat);
-        g[Layout::WEIGHTED_PITCH] = self.we2 * qth;
-        g[Layout::WEIGHTED_ROLL] = self.we2 * qph;
-        for (w, wheel) in system.wheels.iter().enumerate() {
-            // The tyre's force: its impedance times the road under the wheel less the wheel's
-            // motion (|impedance|^2 times the form of the deflection).
-            let mut b = row(wheel.dof);
-            for b in &mut b {
-                *b = -*b;
-            }
-            b[self.line_of_wheel[w]] += self.phase[w].unwrap_or(Complex64::ONE);
-            g[layout.force(w)] = self.tyre[w].norm_sqr() * self.form(&b);
-            let mut b = [Complex64::ZERO; L];
-            for &(dof, c) in &wheel.travel {
-                let r = row(dof);
-                for l in 0..L {
-                    b[l] += r[l] * c;
-                }
-            }
-            g[layout.travel(w)] = self.form(&b);
-        }
-    }
-}
-
 /// `x * c`, or `x` itself where `c` is exactly one (`None`), so a one-line road adds no rounding.
 #[inline]
 fn times(x: Complex64, c: Option<Complex64>) -> Complex64 {
@@ -715,18 +618,7 @@ pub fn speed_figures(
                 wk2: model.wk2[p],
                 we2: model.we2[p],
             };
-            match lines {
-                2 => at.outputs::<2>(system, &layout, seat, &mut by_dof, &mut g),
-                3 => at.outputs::<3>(system, &layout, seat, &mut by_dof, &mut g),
-                4 => at.outputs::<4>(system, &layout, seat, &mut by_dof, &mut g),
-                5 => at.outputs::<5>(system, &layout, seat, &mut by_dof, &mut g),
-                6 => at.outputs::<6>(system, &layout, seat, &mut by_dof, &mut g),
-                7 => at.outputs::<7>(system, &layout, seat, &mut by_dof, &mut g),
-                8 => at.outputs::<8>(system, &layout, seat, &mut by_dof, &mut g),
-                9 => at.outputs::<9>(system, &layout, seat, &mut by_dof, &mut g),
-                // (MAX_LINES: 10.)
-                _ => at.outputs::<MAX_LINES>(system, &layout, seat, &mut by_dof, &mut g),
-            }
+            at.outputs(lines, system, &layout, seat, &mut by_dof, &mut g);
         }
         let components = if by_form { 0 } else { comps.count };
         for k in 0..components {
