@@ -11,8 +11,10 @@
 //! isotropic model road). Each component drives the wheels with e_k(line) e^(-i omega d_w / V)
 //! and each output's PSD is sum_k s_k |H_r . u_k|^2 (real, >= 0). A vehicle on axles on more
 //! than one line takes instead each output's responses b_l to the lines and its PSD as the
-//! quadratic form sum_lm b_l b_m^* S_lm (one pass over the outputs, S not factored); the half-car
-//! keeps the components and their bits. Every RMS is the sqrt of the
+//! quadratic form sum_lm b_l b_m^* S_lm (one pass over the outputs, S not factored), on an
+//! isotropic model road split into the halves of its mirror pairs of lines (`pairs`), and on an
+//! equally spaced grid carries each delay's phase from point to point by one rotation; the
+//! half-car keeps the components and their bits. Every RMS is the sqrt of the
 //! trapezoid integral over the covered grid points (the whole grid on a model road, the measured
 //! PSD's resolved bins times V on a profile: never extrapolated).
 
@@ -25,9 +27,11 @@ use super::vehicle::{Kind, System, Track};
 use lines::Lines;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use pairs::{LinePairs, Mirror, Pairs};
 use std::f64::consts::PI;
 
 mod lines;
+mod pairs;
 
 /// Most lines (distinct wheel paths or lateral positions) a road can drive.
 pub const MAX_LINES: usize = 10;
@@ -45,6 +49,37 @@ pub struct FrequencyModel {
     /// |Wk|^2 and |We|^2 per point.
     wk2: Vec<f64>,
     we2: Vec<f64>,
+    /// A vehicle symmetric about its centre line: its receptances by axle, in phase and in
+    /// anti-phase, for the model road's pairs of lines.
+    mirror: Option<Mirror>,
+    /// The step (Hz) of a grid equally spaced to rounding (every point within
+    /// [`LINEAR_GRID_ULPS`] ulps of the highest frequency of f_0 + p step).
+    step_hz: Option<f64>,
+}
+
+/// How far (in ulps of the highest frequency) a point may sit from f_0 + p step for the grid to
+/// count as equally spaced: a phase carried from one point to the next is then as near the
+/// phase at the point's own frequency as that frequency's rounding puts the direct one.
+const LINEAR_GRID_ULPS: f64 = 16.0;
+
+/// A vehicle on axles carries each delay's phase e^(-i omega tau) along an equally spaced grid
+/// by one rotation a point, found afresh from its own frequency every this many points (the
+/// rounding of the rotations then adds at most this many ulps).
+const PHASE_RESTART: usize = 32;
+
+/// The step of `freqs` where they are equally spaced (see [`LINEAR_GRID_ULPS`]).
+fn linear_step(freqs: &[f64]) -> Option<f64> {
+    let (&f0, &last) = (freqs.first()?, freqs.last()?);
+    if freqs.len() < 2 {
+        return None;
+    }
+    let step = (last - f0) / (freqs.len() - 1) as f64;
+    let tol = LINEAR_GRID_ULPS * f64::EPSILON * last.abs();
+    freqs
+        .iter()
+        .enumerate()
+        .all(|(p, &f)| (f - (f0 + p as f64 * step)).abs() <= tol)
+        .then_some(step)
 }
 
 impl FrequencyModel {
@@ -81,6 +116,8 @@ impl FrequencyModel {
             }
         }
         Self {
+            mirror: Mirror::new(&system, &h),
+            step_hz: linear_step(freqs),
             wk2: freqs.iter().map(|&f| WK.at(f).norm_sqr()).collect(),
             we2: freqs.iter().map(|&f| WE.at(f).norm_sqr()).collect(),
             system,
@@ -159,6 +196,8 @@ pub struct RoadInput<'a> {
     /// (f / n0)^-w), found at the first speed, so that S_u = that times V^(w - 1) costs one
     /// power per speed rather than one per point.
     model_su: std::sync::OnceLock<Vec<(f64, f64)>>,
+    /// A model road under a vehicle on axles: its lines as mirror pairs.
+    pairs: Option<LinePairs>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -272,7 +311,14 @@ impl<'a> RoadInput<'a> {
             ),
             _ => (Vec::new(), [Vec::new(), Vec::new()]),
         };
+        let pairs = match kind {
+            InputKind::Model { .. } if system.kind == Kind::Axles && line_y.len() > 1 => {
+                LinePairs::new(&line_of_wheel, &line_y)
+            }
+            _ => None,
+        };
         Self {
+            pairs,
             kind,
             line_of_wheel,
             line_y,
@@ -299,6 +345,21 @@ impl<'a> RoadInput<'a> {
         Some((factors, waviness - 1.0))
     }
 
+    /// A model road on several lines: gamma at every distinct lateral distance for each of
+    /// `freqs` (Hz) at speed V (m/s), point p's at `[p * distances..(p + 1) * distances]`. One
+    /// pass over the grid whose points do not wait on each other, so the evaluations of
+    /// neighbouring points overlap (at one point the few distances' polynomials are chains
+    /// of dependent steps); [`Self::at`] then reads them. `None` on any other road.
+    fn coherence_along(&self, speed_mps: f64, freqs: &[f64]) -> Option<Vec<f64>> {
+        let (gamma, distances, _) = self.coherence.as_ref()?;
+        let mut out = Vec::with_capacity(freqs.len() * distances.len());
+        for &f_hz in freqs {
+            let n = f_hz / speed_mps;
+            out.extend(distances.iter().map(|b| gamma.at(2.0 * PI * n * b)));
+        }
+        Some(out)
+    }
+
     /// Whether there is no road.
     pub fn is_none(&self) -> bool {
         matches!(self.kind, InputKind::None)
@@ -306,8 +367,9 @@ impl<'a> RoadInput<'a> {
 
     /// The reported S_u(f) at speed V (m/s), with the spectral matrix written into `c` (reused
     /// across points: a one-line road writes one weight, not the whole table), and factored into
-    /// components where `factor`; `None` where the road does not say. `su`, where given, is the
-    /// model road's S_u as the caller found it.
+    /// components where `factor`; `None` where the road does not say. `su` and `gamma`, where
+    /// given, are the model road's S_u and coherence at each distance (of
+    /// [`Self::coherence_along`]) as the caller found them.
     fn at(
         &self,
         speed_mps: f64,
@@ -315,6 +377,7 @@ impl<'a> RoadInput<'a> {
         c: &mut Components,
         factor: bool,
         su: Option<f64>,
+        gamma_here: Option<&[f64]>,
     ) -> Option<f64> {
         let n = f_hz / speed_mps;
         let lines = self.line_y.len();
@@ -330,8 +393,13 @@ impl<'a> RoadInput<'a> {
                 let Some((gamma, distances, index)) = &self.coherence else {
                     unreachable!("a model road on more than one line has its coherence")
                 };
-                for (g, b) in c.gamma.iter_mut().zip(distances) {
-                    *g = gamma.at(2.0 * PI * n * b);
+                match gamma_here {
+                    Some(found) => c.gamma[..found.len()].copy_from_slice(found),
+                    None => {
+                        for (g, b) in c.gamma.iter_mut().zip(distances) {
+                            *g = gamma.at(2.0 * PI * n * b);
+                        }
+                    }
                 }
                 for (cell, &k) in c.s.iter_mut().zip(index) {
                     *cell = Complex64::from(su * c.gamma[k]);
@@ -511,6 +579,17 @@ pub fn speed_figures(
         .iter()
         .map(|w| w.behind_front_m / speed_mps)
         .collect();
+    // A vehicle on axles on an equally spaced grid: each delay's rotation from one point to the
+    // next. The half-car finds every phase from its frequency (its answers are the golden files').
+    let rotation: Option<Vec<Complex64>> = model
+        .step_hz
+        .filter(|_| system.kind == Kind::Axles)
+        .map(|step| {
+            delays
+                .iter()
+                .map(|d| Complex64::from_polar(1.0, -2.0 * PI * step * d))
+                .collect()
+        });
     let mut area = vec![0.0; layout.len()];
     let mut g = vec![0.0; layout.len()];
     let mut previous: Option<(f64, Vec<f64>)> = None;
@@ -540,14 +619,25 @@ pub fn speed_figures(
         .flatten()
         .map(|(factors, power)| (factors, speed_mps.powf(power)));
     let real = matches!(road.kind, InputKind::Model { .. });
+    let coherence = road.coherence_along(speed_mps, &model.freqs);
+    let distances = road.coherence.as_ref().map_or(0, |(_, d, _)| d.len());
+    // A symmetric vehicle on a model road whose lines pair as mirror images: the form split
+    // into its in-phase and anti-phase halves (see `pairs`).
+    let mirror = match (&model.mirror, &road.pairs) {
+        (Some(m), Some(lp)) if by_form && real => Some((m, lp)),
+        _ => None,
+    };
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
+        let carried = rotation.as_ref().filter(|_| p % PHASE_RESTART != 0);
         for w in 0..wheels {
             phase[w] = if system.wheels[w].behind_front_m == 0.0 {
                 None
             } else if w > 0 && delays[w] == delays[w - 1] {
                 phase[w - 1]
+            } else if let (Some(rot), Some(ph)) = (carried, phase[w]) {
+                Some(ph * rot[w])
             } else {
                 Some(Complex64::from_polar(1.0, -omega * delays[w]))
             };
@@ -563,7 +653,10 @@ pub fn speed_figures(
             let (f, a) = factors.get(p)?;
             (*f == f_hz).then_some(a * v)
         });
-        let road_here = road.at(speed_mps, f_hz, &mut comps, !by_form, su);
+        let gamma_here = coherence
+            .as_ref()
+            .map(|c| &c[p * distances..(p + 1) * distances]);
+        let road_here = road.at(speed_mps, f_hz, &mut comps, !by_form, su, gamma_here);
         // The in-phase unit input: the inertance, and the one road component of a one-line road.
         if spectra || single_line {
             combine(&phase, &mut in_phase);
@@ -598,14 +691,29 @@ pub fn speed_figures(
         };
         // Each line's receptance: the wheels on it driven with their delays, summed once, so
         // that a component is a combination of lines, not of wheels.
-        if !single_line {
+        if !single_line && mirror.is_none() {
             for (on_line, out) in wheels_of_line.iter().zip(by_line.chunks_exact_mut(n)) {
                 let on_line = on_line.iter().map(|&w| (phase[w], &h[w * n..(w + 1) * n]));
                 sum_into(on_line, out);
             }
         }
         g.fill(0.0);
-        if by_form {
+        if let Some((m, pairs)) = mirror {
+            let (sym, anti) = m.at(p);
+            let at = Pairs {
+                sym,
+                anti,
+                pairs,
+                s: &comps.s,
+                lines,
+                phase: &phase,
+                tyre,
+                w2,
+                wk2: model.wk2[p],
+                we2: model.we2[p],
+            };
+            at.outputs(system, &layout, seat, &mut g);
+        } else if by_form {
             let at = Lines {
                 by_line: &by_line,
                 n,
