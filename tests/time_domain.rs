@@ -326,3 +326,34 @@ fn on_a_long_stationary_road_the_time_domain_a_w_is_the_spectral_one() {
         }
     }
 }
+
+/// A report on one thread is the report on two (the PSD beside the IRIs, the drive's simulation
+/// beside its filters), bit for bit: the server takes the second thread only while a worker is
+/// free, so an answer must not depend on it.
+#[test]
+fn one_thread_or_two_give_the_same_report() {
+    let dx = 0.05;
+    let left = iso_profile(40_000, dx, 256e-6, 2.0, 41);
+    let right = iso_profile(40_000, dx, 256e-6, 2.0, 42);
+    let profile = Profile::uniform(vec![left, right], dx, 0.0, Units::M).unwrap();
+    for model in [half_car(250.0), preset("eom-full-car").unwrap()] {
+        let options = AnalysisOptions {
+            speeds: Some(Speeds::new(vec![40.0, 90.0]).unwrap()),
+            time_domain: Some(TimeDomainOptions::default()),
+            two_threads: true,
+            ..AnalysisOptions::default()
+        };
+        let two = analyze(&profile, &model, &options).unwrap();
+        let one = analyze(
+            &profile,
+            &model,
+            &AnalysisOptions {
+                two_threads: false,
+                ..options
+            },
+        )
+        .unwrap();
+        assert_eq!(one, two);
+        assert!(two.responses.iter().all(|r| r.time_domain.is_some()));
+    }
+}

@@ -5,6 +5,7 @@
 
 use super::body::{media_type, parse_json, read_limited, stream_upload, MediaType};
 use super::compress::{negotiate, Coding, Encoded};
+use super::compute::Spare;
 use super::docs::UploadProblems;
 use super::error::AppError;
 use super::{json_bytes, AppState};
@@ -168,8 +169,8 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
     let upload = read_upload(&state, req, &query).await?;
     let answer = state
         .compute
-        .run(&admission, move || {
-            analyse(upload, &query, &output, max_samples, coding)
+        .run(&admission, move |spare| {
+            analyse(upload, &query, &output, max_samples, coding, spare)
         })
         .await??;
     metrics::counter!("ridespec_samples_analysed_total").increment(answer.samples as u64);
@@ -275,16 +276,18 @@ impl IntoResponse for Answer {
 }
 
 /// One report, answered as `output` asks: the JSON (whole, summary or sections) or one CSV
-/// table, in `coding`. A table or section of a field the request did not ask for is refused
-/// before the analysis.
+/// table, in `coding`, on a second thread where a worker is `spare`. A table or section of a
+/// field the request did not ask for is refused before the analysis.
 fn analyse(
     upload: Upload,
     query: &QueryOptions,
     output: &Output,
     max_samples: usize,
     coding: Coding,
+    spare: Spare,
 ) -> Result<Answer, AppError> {
-    let inputs = upload.into_inputs(query, max_samples)?;
+    let mut inputs = upload.into_inputs(query, max_samples)?;
+    inputs.options.two_threads = spare.0;
     output.check(&inputs.options)?;
     output.check_route(inputs.route.as_ref())?;
     let report = inputs.analyze()?;

@@ -6,6 +6,7 @@
 
 use super::analyses::{read_upload, MultipartUpload, Upload};
 use super::compress::{negotiate, Encoded};
+use super::compute::Spare;
 use super::docs::UploadProblems;
 use super::error::AppError;
 use super::AppState;
@@ -73,10 +74,10 @@ pub async fn chart(
     let upload = read_upload(&state, req, &query).await?;
     let svg = state
         .compute
-        .run(&admission, move || {
+        .run(&admission, move |spare| {
             Encoded::new(
                 coding,
-                draw(kind, upload, &query, max_samples, &name)?.into_bytes(),
+                draw(kind, upload, &query, max_samples, &name, spare)?.into_bytes(),
             )
         })
         .await??;
@@ -93,8 +94,10 @@ fn draw(
     query: &QueryOptions,
     max_samples: usize,
     name: &str,
+    spare: Spare,
 ) -> Result<String, AppError> {
-    let inputs = upload.into_inputs(query, max_samples)?;
+    let mut inputs = upload.into_inputs(query, max_samples)?;
+    inputs.options.two_threads = spare.0;
     Needs::require(kind.needs(), &inputs.options, "kind", kind.name())?;
     let report = inputs.analyze()?;
     match charts::chart(kind, &report, name) {

@@ -360,7 +360,7 @@ pub(crate) async fn statics(State(state): State<AppState>, req: Request, next: N
                 .compute
                 // Kept once made: gzip with deflate's matches whatever the size (the OpenAPI
                 // document is markup, which literals alone compress poorly).
-                .run(&admission, move || encode(coding, &bytes, false))
+                .run(&admission, move |_| encode(coding, &bytes, false))
                 .await;
             let coded = match ran {
                 Ok(Ok(c)) => Bytes::from(c),

@@ -63,7 +63,7 @@ pub async fn modes(
     let vehicle = VehicleSpec::resolve(req.vehicle.as_ref())?;
     let body = state
         .compute
-        .run(&admission, move || -> Result<Encoded, AppError> {
+        .run(&admission, move |_| -> Result<Encoded, AppError> {
             let modes = modal_table(&vehicle.system())?;
             let vehicle = vehicle.parameters();
             let body = crate::json_out::to_vec(&ModesResponse { vehicle, modes })
@@ -102,7 +102,7 @@ pub async fn response(
     } = req.resolve()?;
     let body = state
         .compute
-        .run(&admission, move || -> Result<Encoded, AppError> {
+        .run(&admission, move |_| -> Result<Encoded, AppError> {
             // One solve per frequency for the listed speeds and the sweep alike.
             let model = FrequencyModel::new(vehicle.system(), &grid.frequencies());
             let listed = speeds.as_ref().map_or(&[][..], Speeds::kmh);

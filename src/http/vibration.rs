@@ -133,7 +133,7 @@ pub async fn create(State(state): State<AppState>, req: Request) -> Result<Respo
         .compute
         .run(
             &admission,
-            move || -> Result<super::compress::Encoded, AppError> {
+            move |_| -> Result<super::compress::Encoded, AppError> {
                 let form = if text {
                     VibrationBody::Text(&bytes)
                 } else {
