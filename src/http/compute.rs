@@ -19,10 +19,10 @@ pub struct Compute {
 pub struct Admission(#[allow(dead_code)] OwnedSemaphorePermit);
 
 /// Whether another worker was free when a piece of work began. An analysis then takes a second
-/// thread (its PSD beside its IRIs) for its latency; on a busy server every core already runs a
-/// report, and a second thread per report would only add its creation and the switches between
-/// threads (a `clone3` and a dozen other system calls a request, measured with strace under
-/// `bench/load/compressed.sh`'s load).
+/// thread (its PSD beside its IRIs, and the time domain's simulation beside its filters) for its
+/// latency; on a busy server every core already runs a report, and a second thread per report
+/// would only add its creation and the switches between threads (a `clone3` and a dozen other
+/// system calls a request, measured with strace under `bench/load/compressed.sh`'s load).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Spare(pub bool);
 

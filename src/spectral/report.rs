@@ -45,9 +45,11 @@ pub struct AnalysisOptions {
     pub condition: ConditionScheme,
     /// The vehicle driven along the profile at every listed speed (SPEC §1.15), when asked.
     pub time_domain: Option<TimeDomainOptions>,
-    /// The PSD on a thread of its own beside the IRIs (the default: one report's latency). A
-    /// caller that already runs a report on every core (the batch, one input per `--jobs`
-    /// worker) sets `false`, so that a report takes one core and N jobs take N.
+    /// The PSD on a thread of its own beside the IRIs, and the time domain's simulation beside
+    /// its filters (the default: one report's latency). A caller that already runs a report on
+    /// every core (the batch, one input per `--jobs` worker; the server while no other worker is
+    /// free) sets `false`, so that a report takes one core and N jobs take N. The report is the
+    /// same either way.
     pub two_threads: bool,
 }
 

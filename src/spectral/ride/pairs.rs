@@ -273,7 +273,11 @@ impl Pairs<'_> {
                 let (s, d) = match dof {
                     0 | 1 => (Some(&sig[dof]), None),
                     2 => (None, Some(&del[0])),
-                    _ => (Some(&sig[2 + a]), Some(&del[1 + a])),
+                    d => {
+                        // A wheel's travel reads the body and its own unsprung DOF only.
+                        debug_assert_eq!(d, wheel.dof);
+                        (Some(&sig[2 + a]), Some(&del[1 + a]))
+                    }
                 };
                 for l in 0..P {
                     if let Some(s) = s {
@@ -296,7 +300,8 @@ impl Pairs<'_> {
 #[cfg(test)]
 mod tests {
     use super::super::{speed_figures, FrequencyModel, RoadInput, Seat, SpeedFigures};
-    use crate::spectral::response::Road;
+    use super::LinePairs;
+    use crate::spectral::response::{FrequencyGrid, Road};
     use crate::spectral::vehicle::{AxleSpec, AxleVehicle, OnAxles};
 
     fn axle(x_m: f64, track_width_m: f64, scale: f64, anti_roll: f64) -> AxleSpec {
@@ -328,45 +333,82 @@ mod tests {
 
     /// Every figure of `a` within `tol` of `b`'s, relative.
     fn assert_same(a: &SpeedFigures, b: &SpeedFigures, tol: f64, at: &str) {
-        let pairs = [
+        let close = |what: &str, x: f64, y: f64| {
+            assert!(rel(x, y) <= tol, "{at} {what}: {x} against {y}");
+        };
+        assert_eq!(a.covered_band_hz, b.covered_band_hz, "{at}");
+        let body = [
             (
+                "heave",
                 a.vertical_acceleration_rms_m_s2,
                 b.vertical_acceleration_rms_m_s2,
             ),
             (
+                "pitch",
                 a.pitch_acceleration_rms_rad_s2,
                 b.pitch_acceleration_rms_rad_s2,
             ),
             (
+                "roll",
                 a.roll_acceleration_rms_rad_s2,
                 b.roll_acceleration_rms_rad_s2,
             ),
         ];
-        for (x, y) in pairs {
-            let (x, y) = (x.unwrap(), y.unwrap());
-            assert!(rel(x, y) <= tol, "{at}: {x} against {y}");
+        for (what, x, y) in body {
+            close(what, x.unwrap(), y.unwrap());
         }
         let (ca, cb) = (a.comfort.as_ref().unwrap(), b.comfort.as_ref().unwrap());
-        let x = ca.weighted_vertical_rms_m_s2;
-        let y = cb.weighted_vertical_rms_m_s2;
-        assert!(rel(x, y) <= tol, "{at} seat: {x} against {y}");
+        close(
+            "a_wz",
+            ca.weighted_vertical_rms_m_s2,
+            cb.weighted_vertical_rms_m_s2,
+        );
+        close(
+            "a_wtheta",
+            ca.weighted_pitch_rms_rad_s2,
+            cb.weighted_pitch_rms_rad_s2,
+        );
+        close(
+            "a_wphi",
+            ca.weighted_roll_rms_rad_s2.unwrap(),
+            cb.weighted_roll_rms_rad_s2.unwrap(),
+        );
+        close(
+            "a_v",
+            ca.vibration_total_value_m_s2,
+            cb.vibration_total_value_m_s2,
+        );
         let (ta, tb) = (a.tyre_load.as_ref().unwrap(), b.tyre_load.as_ref().unwrap());
+        assert_eq!(ta.0.len(), tb.0.len(), "{at}");
         for ((name, la), (_, lb)) in ta.0.iter().zip(&tb.0) {
-            let (x, y) = (la.dynamic_force_rms_n, lb.dynamic_force_rms_n);
-            assert!(rel(x, y) <= tol, "{at} {name} force: {x} against {y}");
+            close(name, la.dynamic_force_rms_n, lb.dynamic_force_rms_n);
         }
         let (sa, sb) = (
             a.suspension_travel_rms_m.as_ref().unwrap(),
             b.suspension_travel_rms_m.as_ref().unwrap(),
         );
+        assert_eq!(sa.0.len(), sb.0.len(), "{at}");
         for ((name, x), (_, y)) in sa.0.iter().zip(&sb.0) {
-            assert!(rel(*x, *y) <= tol, "{at} {name} travel: {x} against {y}");
+            close(name, *x, *y);
         }
     }
 
-    /// The split forms give the whole form's figures (the general path of `lines`, the mirror
-    /// taken away) on one, two, three and five line pairs, with and without a seat off the
-    /// centre line, at slow and fast speeds, for two wavinesses.
+    /// The spectra `speed_figures` hands over point by point (heave, pitch, roll PSDs).
+    fn spectra(model: &FrequencyModel, input: &RoadInput, speed: f64, seat: Seat) -> Vec<[f64; 3]> {
+        let mut out = Vec::new();
+        speed_figures(model, input, speed, seat, true, |r| {
+            out.push([
+                r.vertical_psd.unwrap(),
+                r.pitch_psd.unwrap(),
+                r.roll_psd.unwrap(),
+            ]);
+        });
+        out
+    }
+
+    /// The split forms give the whole form's figures and spectra (the general path of `lines`,
+    /// the mirror taken away) on one to five line pairs, with and without a seat off the centre
+    /// line, at slow and fast speeds, for two wavinesses.
     #[test]
     fn the_split_forms_are_the_whole_form() {
         let cases = [
@@ -380,6 +422,12 @@ mod tests {
                 axle(3.0, 2.05, 1.0, 40_000.0),
                 axle(-1.0, 1.85, 2.0, 0.0),
                 axle(-2.3, 1.7, 2.0, 9e3),
+            ],
+            vec![
+                axle(4.0, 2.2, 1.0, 0.0),
+                axle(1.0, 2.1, 1.1, 5e3),
+                axle(-2.5, 1.9, 1.8, 0.0),
+                axle(-4.0, 1.8, 2.0, 0.0),
             ],
             vec![
                 axle(5.0, 2.2, 1.0, 0.0),
@@ -402,7 +450,8 @@ mod tests {
             for waviness in [2.0, 2.6] {
                 let road = Road::model(6.4e-5, waviness).unwrap();
                 let input = RoadInput::new(&road, &split.system);
-                assert!(input.pairs.is_some(), "case {c}: the lines pair");
+                let pairs = input.pairs.as_ref().map(LinePairs::len);
+                assert_eq!(pairs, Some([1, 2, 3, 4, 5][c]), "case {c}: the lines pair");
                 for speed in [3.0, 40.0, 90.0, 300.0] {
                     for seat in [
                         Seat { x_m: 0.4, y_m: 0.0 },
@@ -415,6 +464,19 @@ mod tests {
                         let b = speed_figures(&whole, &input, speed, seat, false, |_| {});
                         let at = format!("case {c} w {waviness} {speed} km/h {seat:?}");
                         assert_same(&a, &b, 1e-12, &at);
+                        let (sa, sb) = (
+                            spectra(&split, &input, speed, seat),
+                            spectra(&whole, &input, speed, seat),
+                        );
+                        assert_eq!(sa.len(), freqs.len(), "{at}");
+                        for (p, (x, y)) in sa.iter().zip(&sb).enumerate() {
+                            for k in 0..3 {
+                                assert!(
+                                    rel(x[k], y[k]) <= 1e-12,
+                                    "{at} point {p}: {x:?} against {y:?}"
+                                );
+                            }
+                        }
                     }
                 }
             }
@@ -432,9 +494,11 @@ mod tests {
             axle(-2.3, 1.7, 2.0, 9e3),
         ])
         .system();
-        let freqs: Vec<f64> = (0..400).map(|p| 0.1 + p as f64 * (39.9 / 399.0)).collect();
+        // The default grid, as the service makes it (0.1 to 40 Hz, 400 points, linear).
+        let freqs = FrequencyGrid::default().frequencies();
         let carried = FrequencyModel::new(system, &freqs);
-        assert_eq!(carried.step_hz, Some(39.9 / 399.0));
+        let step = carried.step_hz.expect("the default grid is equally spaced");
+        assert!((step - 39.9 / 399.0).abs() < 1e-15, "{step}");
         let mut direct = carried.clone();
         direct.step_hz = None;
         let road = Road::model(6.4e-5, 2.0).unwrap();
