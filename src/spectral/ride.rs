@@ -182,13 +182,6 @@ pub fn speed_figures(
     // the golden files').
     let by_form = system.kind == Kind::Axles && road.line_y.len() > 1;
     let lines = road.line_y.len();
-    let wheels_of_line: Vec<Vec<usize>> = (0..lines)
-        .map(|line| {
-            (0..wheels)
-                .filter(|&w| road.line_of_wheel[w] == line)
-                .collect()
-        })
-        .collect();
     let model_su = by_form
         .then(|| road.model_su_factors(&model.freqs))
         .flatten()
@@ -267,7 +260,7 @@ pub fn speed_figures(
         // Each line's receptance: the wheels on it driven with their delays, summed once, so
         // that a component is a combination of lines, not of wheels.
         if !single_line && mirror.is_none() {
-            for (on_line, out) in wheels_of_line.iter().zip(by_line.chunks_exact_mut(n)) {
+            for (on_line, out) in road.wheels_of_line.iter().zip(by_line.chunks_exact_mut(n)) {
                 let on_line = on_line.iter().map(|&w| (phase[w], &h[w * n..(w + 1) * n]));
                 sum_into(on_line, out);
             }

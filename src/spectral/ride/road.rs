@@ -19,6 +19,8 @@ pub struct RoadInput<'a> {
     pub(super) kind: InputKind<'a>,
     /// Each wheel's line.
     pub(super) line_of_wheel: Vec<usize>,
+    /// Each line's wheels.
+    pub(super) wheels_of_line: Vec<Vec<usize>>,
     /// The lateral position of each line (m), for the model road's coherence.
     pub(super) line_y: Vec<f64>,
     /// The model road's coherence between lines, where there is more than one line: its order's
@@ -57,8 +59,6 @@ pub(super) struct Components {
     pub(super) coef: [[Option<Complex64>; MAX_LINES]; MAX_LINES],
     pub(super) s: Vec<Complex64>,
     pub(super) l: Vec<Complex64>,
-    /// The model road's coherence at each distinct lateral distance.
-    pub(super) gamma: Vec<f64>,
 }
 
 impl Components {
@@ -69,7 +69,6 @@ impl Components {
             coef: [[None; MAX_LINES]; MAX_LINES],
             s: vec![Complex64::ZERO; lines * lines],
             l: vec![Complex64::ZERO; lines * lines],
-            gamma: vec![0.0; lines * lines],
         }
     }
 }
@@ -155,9 +154,13 @@ impl<'a> RoadInput<'a> {
             }
             _ => None,
         };
+        let wheels_of_line = (0..line_y.len())
+            .map(|line| (0..wheels).filter(|&w| line_of_wheel[w] == line).collect())
+            .collect();
         Self {
             pairs,
             kind,
+            wheels_of_line,
             line_of_wheel,
             line_y,
             coherence,
@@ -205,9 +208,9 @@ impl<'a> RoadInput<'a> {
 
     /// The reported S_u(f) at speed V (m/s), with the spectral matrix written into `c` (reused
     /// across points: a one-line road writes one weight, not the whole table), and factored into
-    /// components where `factor`; `None` where the road does not say. `su` and `gamma_here`, where
-    /// given, are the model road's S_u and coherence at each distance (of
-    /// [`Self::coherence_along`]) as the caller found them.
+    /// components where `factor`; `None` where the road does not say. `su`, where given, is the
+    /// model road's S_u as the caller found it; `gamma_here`, on a model road of several lines,
+    /// its coherence at each distinct distance (this point's of [`Self::coherence_along`]).
     pub(super) fn at(
         &self,
         speed_mps: f64,
@@ -228,19 +231,13 @@ impl<'a> RoadInput<'a> {
                     c.weight[0] = su;
                     return Some(su);
                 }
-                let Some((gamma, distances, index)) = &self.coherence else {
-                    unreachable!("a model road on more than one line has its coherence")
+                let (Some((_, _, index)), Some(gamma)) = (&self.coherence, gamma_here) else {
+                    unreachable!(
+                        "a model road on more than one line has its coherence over the grid"
+                    )
                 };
-                match gamma_here {
-                    Some(found) => c.gamma[..found.len()].copy_from_slice(found),
-                    None => {
-                        for (g, b) in c.gamma.iter_mut().zip(distances) {
-                            *g = gamma.at(2.0 * PI * n * b);
-                        }
-                    }
-                }
                 for (cell, &k) in c.s.iter_mut().zip(index) {
-                    *cell = Complex64::from(su * c.gamma[k]);
+                    *cell = Complex64::from(su * gamma[k]);
                 }
                 if factor {
                     ldl(lines, c);
