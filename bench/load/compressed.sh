@@ -13,10 +13,18 @@
 # Targets: compressed >= 0.8 x uncompressed requests/s for both headers; CPU per uncompressed
 # request <= 1.2 ms; /healthz max <= 20 ms during the compressed load; >= 20 x the FastAPI peer.
 #
+# BASELINE_BIN=<a release binary>: each round also runs that build (say the one issue 22 was
+# measured on, 38a1076^) uncompressed on BASELINE_PORT, idle beside the others until its turn, and
+# the CPU target is then its machine-independent form: CPU per uncompressed request at most 0.5
+# times the baseline's in the same round (the issue's 1.2 ms against its 2.40 ms), the absolute
+# figure printed beside it. The machine's speed moves by twice within days (2.67 ms a request on
+# 2026-12-22 for the code that took 1.11 ms on 2026-12-20), a ratio within a round does not.
+#
 # The server: the release build, default settings but RIDESPEC_QUEUE so that every connection is
 # admitted (as throughput.sh's admit16). Everything on loopback; every loop bounded.
 #
 # Usage: bench/load/compressed.sh   # PORT=18080 FASTAPI_PORT=18090 DURATION=10 ROUNDS=3 CONNECTIONS=16 FASTAPI=1
+#        BASELINE_BIN= BASELINE_PORT=18081
 # Exit status 1 when a target is missed. Results in $OUT/compressed.jsonl.
 source "$(dirname "$0")/common.sh"
 
@@ -97,6 +105,38 @@ if [ "$FASTAPI" = 1 ]; then
     done
 fi
 URL_FA=http://127.0.0.1:$FASTAPI_PORT
+
+# The baseline build, idle beside the others until its turn in each round.
+BASELINE_BIN=${BASELINE_BIN:-}
+BASELINE_PORT=${BASELINE_PORT:-18081}
+URL_BASE=http://127.0.0.1:$BASELINE_PORT
+BASELINE_PID=
+if [ -n "$BASELINE_BIN" ]; then
+    [ -x "$BASELINE_BIN" ] || { echo "BASELINE_BIN=$BASELINE_BIN is not an executable" >&2; exit 1; }
+    if curl -s -o /dev/null --max-time 1 "$URL_BASE/healthz"; then
+        echo "something already answers on 127.0.0.1:$BASELINE_PORT; set BASELINE_PORT" >&2
+        exit 1
+    fi
+    env NO_COLOR=1 RIDESPEC_ADDR="127.0.0.1:$BASELINE_PORT" \
+        RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0)) \
+        "$BASELINE_BIN" >"$OUT/baseline.log" 2>&1 &
+    BASELINE_PID=$!
+    for _ in $(seq 1 100); do
+        curl -sf -o /dev/null --max-time 1 "$URL_BASE/healthz" && break
+        kill -0 "$BASELINE_PID" 2>/dev/null || { cat "$OUT/baseline.log" >&2; exit 1; }
+        sleep 0.1
+    done
+fi
+# Stop the peers (the FastAPI one, the baseline build) on any exit.
+stop_peers() {
+    local p
+    for p in ${FASTAPI_PID:-} $BASELINE_PID; do
+        kill "$p" 2>/dev/null || true
+        wait "$p" 2>/dev/null || true
+    done
+    return 0
+}
+trap stop_peers EXIT
 # CPU of the uvicorn workers: the master and its children.
 fastapi_cpu_s() {
     local hz total=0 p
@@ -108,15 +148,23 @@ fastapi_cpu_s() {
 }
 
 start_server RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
-if [ "$FASTAPI" = 1 ]; then
-    trap 'stop_server; kill "$FASTAPI_PID" 2>/dev/null; wait "$FASTAPI_PID" 2>/dev/null' EXIT
-fi
+trap 'stop_server; stop_peers' EXIT
 # The three headers in turn, then the peer, ROUNDS times: a ratio is taken within a round (the
 # machine's speed drifts over minutes on a shared host), the figures are the rounds' medians.
 for round in $(seq 1 "$ROUNDS"); do
     run "none.$round" "" "$URL/v1/analyses"
     run "requests.$round" "gzip, deflate" "$URL/v1/analyses"
     run "browser.$round" "gzip, deflate, br, zstd" "$URL/v1/analyses"
+    if [ -n "$BASELINE_BIN" ]; then
+        (
+            URL=$URL_BASE
+            cpu_s() {
+                awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' \
+                    "/proc/$BASELINE_PID/stat"
+            }
+            run "baseline.$round" "" "$URL_BASE/v1/analyses"
+        )
+    fi
     if [ "$FASTAPI" = 1 ]; then
         (
             URL=$URL_FA
@@ -126,9 +174,7 @@ for round in $(seq 1 "$ROUNDS"); do
     fi
 done
 stop_server
-if [ "$FASTAPI" = 1 ]; then
-    kill "$FASTAPI_PID"; wait "$FASTAPI_PID" 2>/dev/null || true
-fi
+stop_peers
 trap - EXIT
 
 python3 - "$RESULTS" <<'PY'
@@ -167,7 +213,15 @@ cpu = median(cpu_ms(r) for r in base.values())
 rate = median(ok_s(r) for r in base.values())
 print(f"none: {rate:.1f} 200s/s; CPU per uncompressed 200: {cpu:.2f} ms (target <= 1.2 ms; rounds "
       f"{', '.join(f'{cpu_ms(r):.2f}' for _, r in sorted(base.items()))})")
-hits.append(cpu <= 1.2)
+if "baseline" in rounds:
+    ratios = [cpu_ms(r) / cpu_ms(rounds["baseline"][n]) for n, r in sorted(base.items())]
+    ratio = median(ratios)
+    print(f"CPU per uncompressed 200 / the baseline build's: {ratio:.2f} (target <= 0.5, the issue's "
+          f"1.2 ms against its 2.40 ms; rounds {', '.join(f'{x:.2f}' for x in ratios)}; the baseline "
+          f"{median(cpu_ms(r) for r in rounds['baseline'].values()):.2f} ms)")
+    hits.append(ratio <= 0.5)
+else:
+    hits.append(cpu <= 1.2)
 if "fastapi" in rounds:
     fa = rounds["fastapi"]
     ratios = [ok_s(base[n]) / ok_s(r) for n, r in sorted(fa.items())]
