@@ -6,8 +6,8 @@ use super::docs::{GetProblems, JsonProblems};
 use super::error::AppError;
 use super::{json_bytes, AppState};
 use crate::request::{ModesRequest, ResponseInputs, ResponseRequest, VehicleSpec};
+use crate::spectral::models;
 use crate::spectral::response::{self, SpeedResponse, Speeds};
-use crate::spectral::ride::FrequencyModel;
 use crate::spectral::sweep::{self, SweepRow};
 use crate::spectral::vehicle::{self, modes::modes as modal_table, Mode, Parameters, Preset};
 use axum::extract::State;
@@ -104,7 +104,8 @@ pub async fn response(
         .compute
         .run(&admission, move |_| -> Result<Encoded, AppError> {
             // One solve per frequency for the listed speeds and the sweep alike.
-            let model = FrequencyModel::new(vehicle.system(), &grid.frequencies());
+            // Kept between requests as the report keeps its own (the same bits either way).
+            let model = models::frequency_model(vehicle.system(), &grid.frequencies());
             let listed = speeds.as_ref().map_or(&[][..], Speeds::kmh);
             let responses = response::responses_on(&model, listed, &road, &comfort);
             let speed_sweep = sweep
