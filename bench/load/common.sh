@@ -49,26 +49,36 @@ with open(sys.argv[1], "w") as f:
 EOF
 }
 
-# start_server [VAR=value ...]: the release server on $ADDR with default settings but those given.
-start_server() {
-    if curl -s -o /dev/null --max-time 1 "$URL/healthz"; then
-        echo "something already answers on $ADDR; set PORT" >&2
+# launch BIN ADDR LOG [VAR=value ...]: the ridespec build BIN on ADDR with default settings but
+# those given, its output in LOG, once its /healthz answers (10 s at most); its pid in LAUNCHED_PID.
+launch() {
+    local bin=$1 addr=$2 log=$3
+    shift 3
+    if curl -s -o /dev/null --max-time 1 "http://$addr/healthz"; then
+        echo "something already answers on $addr; set its port" >&2
         exit 1
     fi
-    env NO_COLOR=1 RIDESPEC_ADDR="$ADDR" "$@" "$BIN" >"$OUT/server.log" 2>&1 &
-    SERVER_PID=$!
-    trap stop_server EXIT
+    env NO_COLOR=1 RIDESPEC_ADDR="$addr" "$@" "$bin" >"$log" 2>&1 &
+    LAUNCHED_PID=$!
     for _ in $(seq 1 100); do
-        if curl -sf -o /dev/null --max-time 1 "$URL/healthz"; then return; fi
-        if ! kill -0 "$SERVER_PID" 2>/dev/null; then
-            cat "$OUT/server.log" >&2
-            echo "the server did not start" >&2
+        if curl -sf -o /dev/null --max-time 1 "http://$addr/healthz"; then return; fi
+        if ! kill -0 "$LAUNCHED_PID" 2>/dev/null; then
+            cat "$log" >&2
+            echo "$bin did not start" >&2
             exit 1
         fi
         sleep 0.1
     done
-    echo "the server did not answer /healthz within 10 s" >&2
+    kill -KILL "$LAUNCHED_PID" 2>/dev/null || true
+    echo "$bin did not answer /healthz on $addr within 10 s" >&2
     exit 1
+}
+
+# start_server [VAR=value ...]: the release server on $ADDR with default settings but those given.
+start_server() {
+    launch "$BIN" "$ADDR" "$OUT/server.log" "$@"
+    SERVER_PID=$LAUNCHED_PID
+    trap stop_server EXIT
 }
 
 # SIGTERM (graceful), then the exit status of the server; KILL if it does not stop in 40 s.
@@ -100,10 +110,13 @@ rss_kb() {
     awk -v f="$1:" '$1 == f { print $2 }' "/proc/$SERVER_PID/status"
 }
 
-# CPU time the server has used (user + system), in seconds.
-cpu_s() {
-    awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$SERVER_PID/stat"
+# cpu_of PID: CPU time the process has used (user + system), in seconds.
+cpu_of() {
+    awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$1/stat"
 }
+
+# CPU time the server has used, in seconds.
+cpu_s() { cpu_of "$SERVER_PID"; }
 
 # sample_rss SECONDS FILE: "VmRSS-kB open-fds" every 0.25 s for SECONDS (run in the background).
 sample_rss() {

@@ -106,28 +106,10 @@ if [ "$FASTAPI" = 1 ]; then
 fi
 URL_FA=http://127.0.0.1:$FASTAPI_PORT
 
-# The baseline build, idle beside the others until its turn in each round.
-BASELINE_BIN=${BASELINE_BIN:-}
-BASELINE_PORT=${BASELINE_PORT:-18081}
-URL_BASE=http://127.0.0.1:$BASELINE_PORT
-BASELINE_PID=
-if [ -n "$BASELINE_BIN" ]; then
-    [ -x "$BASELINE_BIN" ] || { echo "BASELINE_BIN=$BASELINE_BIN is not an executable" >&2; exit 1; }
-    if curl -s -o /dev/null --max-time 1 "$URL_BASE/healthz"; then
-        echo "something already answers on 127.0.0.1:$BASELINE_PORT; set BASELINE_PORT" >&2
-        exit 1
-    fi
-    env NO_COLOR=1 RIDESPEC_ADDR="127.0.0.1:$BASELINE_PORT" \
-        RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0)) \
-        "$BASELINE_BIN" >"$OUT/baseline.log" 2>&1 &
-    BASELINE_PID=$!
-    for _ in $(seq 1 100); do
-        curl -sf -o /dev/null --max-time 1 "$URL_BASE/healthz" && break
-        kill -0 "$BASELINE_PID" 2>/dev/null || { cat "$OUT/baseline.log" >&2; exit 1; }
-        sleep 0.1
-    done
-fi
+# Every connection admitted, on ridespec and on the baseline build alike.
+QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
 # Stop the peers (the FastAPI one, the baseline build) on any exit.
+BASELINE_PID=
 stop_peers() {
     local p
     for p in ${FASTAPI_PID:-} $BASELINE_PID; do
@@ -137,6 +119,15 @@ stop_peers() {
     return 0
 }
 trap stop_peers EXIT
+# The baseline build, idle beside the others until its turn in each round.
+BASELINE_BIN=${BASELINE_BIN:-}
+BASELINE_PORT=${BASELINE_PORT:-18081}
+URL_BASE=http://127.0.0.1:$BASELINE_PORT
+if [ -n "$BASELINE_BIN" ]; then
+    [ -x "$BASELINE_BIN" ] || { echo "BASELINE_BIN=$BASELINE_BIN is not an executable" >&2; exit 1; }
+    launch "$BASELINE_BIN" "127.0.0.1:$BASELINE_PORT" "$OUT/baseline.log" RIDESPEC_QUEUE=$QUEUE
+    BASELINE_PID=$LAUNCHED_PID
+fi
 # CPU of the uvicorn workers: the master and its children.
 fastapi_cpu_s() {
     local hz total=0 p
@@ -147,7 +138,7 @@ fastapi_cpu_s() {
     python3 -c "print($total / $hz)"
 }
 
-start_server RIDESPEC_QUEUE=$((CONNECTIONS > $(nproc) ? CONNECTIONS - $(nproc) : 0))
+start_server RIDESPEC_QUEUE=$QUEUE
 trap 'stop_server; stop_peers' EXIT
 # The three headers in turn, then the peer, ROUNDS times: a ratio is taken within a round (the
 # machine's speed drifts over minutes on a shared host), the figures are the rounds' medians.
@@ -158,10 +149,7 @@ for round in $(seq 1 "$ROUNDS"); do
     if [ -n "$BASELINE_BIN" ]; then
         (
             URL=$URL_BASE
-            cpu_s() {
-                awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' \
-                    "/proc/$BASELINE_PID/stat"
-            }
+            cpu_s() { cpu_of "$BASELINE_PID"; }
             run "baseline.$round" "" "$URL_BASE/v1/analyses"
         )
     fi
