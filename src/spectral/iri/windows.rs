@@ -219,17 +219,20 @@ impl Windows {
 
     /// Take the next r values (steps in order).
     pub(crate) fn push(&mut self, r: &[f64]) {
-        self.buf.extend_from_slice(r);
-        let (n, k) = (self.buf.len(), self.k);
+        let (n, k) = (self.buf.len() + r.len(), self.k);
         if n < k {
+            self.buf.extend_from_slice(r);
             return;
         }
+        // The prefix sums of the values held (the last k - 1 of the blocks before) then `r`, in
+        // that order, written in place: `r` itself is not copied into `buf`, only the k - 1 values
+        // the next block's windows start in (a block is 4096 values, a window a few dozen).
         self.prefix.clear();
-        self.prefix.push(0.0);
+        self.prefix.resize(n + 1, 0.0);
         let mut acc = 0.0;
-        for &v in &self.buf {
+        for (p, &v) in self.prefix[1..].iter_mut().zip(self.buf.iter().chain(r)) {
             acc += v;
-            self.prefix.push(acc);
+            *p = acc;
         }
         let scale = 1000.0 / k as f64;
         let windows = n - k + 1;
@@ -263,7 +266,14 @@ impl Windows {
                 *next += *every;
             }
         }
-        self.buf.drain(..windows);
+        // Keep the values from `windows` on (k - 1 of them) of the values held then `r`.
+        if windows >= self.buf.len() {
+            self.buf.clear();
+            self.buf.extend_from_slice(&r[windows - (n - r.len())..]);
+        } else {
+            self.buf.drain(..windows);
+            self.buf.extend_from_slice(r);
+        }
         self.base += windows;
     }
 
@@ -325,6 +335,85 @@ impl Windows {
                 .collect(),
             m_per_km: values.iter().map(|&(_, c)| c).collect(),
             in_per_mi: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectral::synthetic::SplitMix64;
+
+    /// Every window's mean summed directly, the areas found by a scan over them, and the series.
+    fn direct(
+        r: &[f64],
+        k: usize,
+        threshold: f64,
+        every: usize,
+    ) -> (Vec<f64>, Vec<(usize, usize)>, Vec<usize>) {
+        let means: Vec<f64> = (0..=r.len() - k)
+            .map(|s| r[s..s + k].iter().sum::<f64>() * 1000.0 / k as f64)
+            .collect();
+        let mut areas = Vec::new();
+        let mut open: Option<(usize, usize)> = None;
+        for (s, &c) in means.iter().enumerate() {
+            match (c > threshold, &mut open) {
+                (true, Some((_, last))) => *last = s,
+                (true, None) => open = Some((s, s)),
+                (false, _) => areas.extend(open.take()),
+            }
+        }
+        areas.extend(open);
+        let series = (0..means.len()).step_by(every).collect();
+        (means, areas, series)
+    }
+
+    #[test]
+    fn blocks_of_any_size_give_every_window_as_a_direct_sum_does() {
+        let mut rng = SplitMix64::new(1926);
+        // Window lengths below, at and above a block, fed in blocks shorter and longer than
+        // the window, so that the values kept between blocks come from `r` alone, from the
+        // values held and `r`, or are all of them (a block shorter than the window).
+        for (k, len) in [
+            (1, 500),
+            (7, 3000),
+            (76, 9000),
+            (4096, 9000),
+            (6000, 20_000),
+        ] {
+            // Continuous values, so that no mean lies within a rounding of the threshold.
+            let r: Vec<f64> = (0..len).map(|_| rng.next_f64() * 0.01).collect();
+            let threshold = 5.000_123;
+            let (means, areas, series) = direct(&r, k, threshold, 3);
+            for sizes in [vec![BLOCK_STEPS], vec![1, 5, 4096, 2, 333], vec![k + 1, 1]] {
+                let mut w = Windows::new(k, Some(threshold), Some(3));
+                let mut at = 0;
+                for size in sizes.iter().cycle() {
+                    if at == len {
+                        break;
+                    }
+                    let end = (at + size).min(len);
+                    w.push(&r[at..end]);
+                    at = end;
+                }
+                let found = w.areas.as_mut().unwrap();
+                found.close();
+                let got: Vec<(usize, usize)> = found.found.iter().map(|a| (a.0, a.1)).collect();
+                assert_eq!(got, areas, "k {k}, blocks {sizes:?}");
+                for &(first, last, max) in &found.found {
+                    let want = means[first..=last].iter().copied().fold(f64::MIN, f64::max);
+                    assert!((max - want).abs() <= 1e-9 * want, "k {k}: {max} vs {want}");
+                }
+                let (_, _, values) = w.series.as_ref().unwrap();
+                let starts: Vec<usize> = values.iter().map(|v| v.0).collect();
+                assert_eq!(starts, series, "k {k}, blocks {sizes:?}");
+                for &(s, c) in values {
+                    assert!(
+                        (c - means[s]).abs() <= 1e-9 * means[s].max(1.0),
+                        "k {k}, start {s}"
+                    );
+                }
+            }
         }
     }
 }
