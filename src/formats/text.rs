@@ -187,7 +187,8 @@ impl TextReader {
 
     /// Room for `n` more rows in every column, `consumed` bytes of the text read. With a
     /// [`size_hint`](Self::size_hint) and a sample of at least [`ESTIMATE_AFTER_BYTES`], the
-    /// rows still to come at the bytes a row has taken so far, an eighth more, and at least a
+    /// rows still to come at the bytes a row has taken so far (the rows held and the `n` read
+    /// into a batch, whose bytes `consumed` counts), an eighth more, and at least a
     /// quarter of the rows held (so that a hint too small still grows the columns
     /// geometrically); else the doubling of `Vec`. Never past `max_rows`.
     fn make_room(&mut self, n: usize, consumed: usize) {
@@ -198,7 +199,9 @@ impl TextReader {
         let len = columns[0].len();
         let estimate = match self.expected_bytes {
             Some(total) if consumed >= ESTIMATE_AFTER_BYTES && len > 0 && total > consumed => {
-                let rows = ((total - consumed) as u128 * len as u128 / consumed as u128) as usize;
+                // The `n` rows asked room for are read already: `consumed` counts their bytes.
+                let read = (len + n) as u128;
+                let rows = ((total - consumed) as u128 * read / consumed as u128) as usize;
                 let extra = (rows + rows / 8).max(len / 4);
                 Some(extra.min(self.max_rows.saturating_sub(len)).max(n))
             }

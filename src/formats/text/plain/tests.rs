@@ -352,8 +352,10 @@ fn a_size_hint_sizes_the_columns_once() {
     assert_eq!(len, rows);
     let last = *seen.last().unwrap();
     assert!(last >= rows && last <= rows + rows / 8 + 64, "{seen:?}");
-    // The first chunk (4 096 rows) grows by doubling until the estimate, then one step.
-    assert!(seen[1..].iter().all(|&c| c == last), "{seen:?}");
+    // The first chunk (4 096 rows) grows by doubling until the estimate (after 4 KiB), which is
+    // final: no step after it. (Taken over the rows held alone, without the batch whose bytes it
+    // counted, it fell a fifth short and the columns grew again at row 89 984.)
+    assert_eq!(seen, [last], "{seen:?}");
 
     let (seen, len) = capacities(text.as_bytes(), text.len() / 10, usize::MAX);
     assert_eq!(len, rows);
@@ -364,4 +366,32 @@ fn a_size_hint_sizes_the_columns_once() {
     let (seen, len) = capacities(text.as_bytes(), text.len() * 10, max_rows);
     assert_eq!(len, rows);
     assert!(*seen.last().unwrap() <= max_rows, "{seen:?}");
+}
+
+/// A profile like the bench's (`bench/load/common.sh`: 2 km at 0.1 m, a random walk to six
+/// decimals) with the text's length as the hint: the estimate made in the first chunk is final.
+/// (The bench's own file, its rate taken over the rows held without the batch just read, fell
+/// short at row 19 126 of 20 000: both columns were copied into a second allocation.)
+#[test]
+fn the_bench_profile_is_sized_once() {
+    let rows = 20_000;
+    let mut rng = SplitMix64::new(2026);
+    let sigma = (256e-6 * 2.0 * std::f64::consts::PI.powi(2) * 0.1f64.powi(2) * 0.1).sqrt();
+    let mut z = 0.0;
+    let mut text = String::from("station,elevation\n");
+    for i in 0..rows {
+        text.push_str(&format!("{:.1},{z:.6}\n", i as f64 * 0.1));
+        // Box-Muller: a normal step.
+        let (u, v) = (1.0 - rng.next_f64(), rng.next_f64());
+        z += sigma * (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos();
+    }
+    eprintln!("LEN {}", text.len());
+    let (seen, len) = capacities(text.as_bytes(), text.len(), usize::MAX);
+    eprintln!("SEEN {seen:?}");
+    assert_eq!(len, rows);
+    let last = *seen.last().unwrap();
+    assert!(seen[1..].iter().all(|&c| c == last), "{seen:?}");
+    // At most an eighth over the rate of the first 4.7 KB, whose rows are shorter than the
+    // rest (their stations have fewer digits): 25 035 rows here.
+    assert!(last >= rows && last <= rows + rows * 3 / 10, "{seen:?}");
 }
