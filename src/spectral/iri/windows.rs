@@ -227,13 +227,14 @@ impl Windows {
         // The prefix sums of the values held (the last k - 1 of the blocks before) then `r`, in
         // that order, written in place: `r` itself is not copied into `buf`, only the k - 1 values
         // the next block's windows start in (a block is 4096 values, a window a few dozen).
+        // (`extend` over the chain runs its two halves as two loops, with no capacity check.)
         self.prefix.clear();
-        self.prefix.resize(n + 1, 0.0);
+        self.prefix.push(0.0);
         let mut acc = 0.0;
-        for (p, &v) in self.prefix[1..].iter_mut().zip(self.buf.iter().chain(r)) {
+        self.prefix.extend(self.buf.iter().chain(r).map(|&v| {
             acc += v;
-            *p = acc;
-        }
+            acc
+        }));
         let scale = 1000.0 / k as f64;
         let windows = n - k + 1;
         let prefix = &self.prefix;
@@ -242,8 +243,10 @@ impl Windows {
             // The open area in locals over the block: kept in `a` it went through memory at
             // every window start (a load and a store on one chain).
             let mut open = a.open.take();
-            for j in 0..windows {
-                let (c, s) = (mean(j), self.base + j);
+            // Window j's mean from prefix[j] and prefix[j + k], taken side by side.
+            let ends = prefix[..windows].iter().zip(&prefix[k..]);
+            for (j, (start, end)) in ends.enumerate() {
+                let (c, s) = ((end - start) * scale, self.base + j);
                 if c > a.threshold {
                     match &mut open {
                         Some((_, last, max)) => {
