@@ -60,9 +60,7 @@ pub(crate) fn parse_number<const DEC: u8>(s: &[u8]) -> Option<(f64, usize)> {
 pub(crate) fn plain_decimal<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(f64, usize)> {
     let sign = s.get(i).copied();
     let negative = sign == Some(b'-');
-    // `|`, not `||`: no branch on the sign, which a profile's elevations take at random (a
-    // short-circuit compiled to a jump mispredicted for every other negative number).
-    i += usize::from(negative | (sign == Some(b'+')));
+    i += usize::from(negative || sign == Some(b'+'));
     let (mantissa, fraction, end) = if s.len() < 8 {
         // A cell read on its own: too short for a load, digit by digit.
         short_digits::<DEC>(s, i)?
