@@ -369,9 +369,11 @@ fn a_size_hint_sizes_the_columns_once() {
 }
 
 /// A profile like the bench's (`bench/load/common.sh`: 2 km at 0.1 m, a random walk to six
-/// decimals) with the text's length as the hint: the estimate made in the first chunk is final.
-/// (The bench's own file, its rate taken over the rows held without the batch just read, fell
-/// short at row 19 126 of 20 000: both columns were copied into a second allocation.)
+/// decimals) with the text's length as the hint: the estimate made in the first chunk is final,
+/// and the room it reserves stays within 30 % of the rows, though the first rows are the
+/// shortest. (The bench's own file, its rate taken over the rows held without the batch just
+/// read, fell short at row 19 126 of 20 000; this walk's longer rows passed even then, by 94
+/// rows: the constant-width test above is the one that tells the two estimates apart.)
 #[test]
 fn the_bench_profile_is_sized_once() {
     let rows = 20_000;
@@ -385,13 +387,11 @@ fn the_bench_profile_is_sized_once() {
         let (u, v) = (1.0 - rng.next_f64(), rng.next_f64());
         z += sigma * (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos();
     }
-    eprintln!("LEN {}", text.len());
     let (seen, len) = capacities(text.as_bytes(), text.len(), usize::MAX);
-    eprintln!("SEEN {seen:?}");
     assert_eq!(len, rows);
     let last = *seen.last().unwrap();
-    assert!(seen[1..].iter().all(|&c| c == last), "{seen:?}");
+    assert_eq!(seen, [last], "{seen:?}");
     // At most an eighth over the rate of the first 4.7 KB, whose rows are shorter than the
-    // rest (their stations have fewer digits): 25 035 rows here.
+    // rest (their stations have fewer digits): 25 035 rows here, room never touched.
     assert!(last >= rows && last <= rows + rows * 3 / 10, "{seen:?}");
 }
