@@ -219,7 +219,8 @@ impl Windows {
 
     /// Take the next r values (steps in order).
     pub(crate) fn push(&mut self, r: &[f64]) {
-        let (n, k) = (self.buf.len() + r.len(), self.k);
+        let (held, k) = (self.buf.len(), self.k);
+        let n = held + r.len();
         if n < k {
             self.buf.extend_from_slice(r);
             return;
@@ -238,15 +239,17 @@ impl Windows {
         let scale = 1000.0 / k as f64;
         let windows = n - k + 1;
         let prefix = &self.prefix;
-        let mean = |j: usize| (prefix[j + k] - prefix[j]) * scale;
+        // The mean of a window from the prefix sums at its two ends.
+        let between = |start: f64, end: f64| (end - start) * scale;
+        let mean = |j: usize| between(prefix[j], prefix[j + k]);
         if let Some(a) = &mut self.areas {
             // The open area in locals over the block: kept in `a` it went through memory at
             // every window start (a load and a store on one chain).
             let mut open = a.open.take();
             // Window j's mean from prefix[j] and prefix[j + k], taken side by side.
             let ends = prefix[..windows].iter().zip(&prefix[k..]);
-            for (j, (start, end)) in ends.enumerate() {
-                let (c, s) = ((end - start) * scale, self.base + j);
+            for (j, (&start, &end)) in ends.enumerate() {
+                let (c, s) = (between(start, end), self.base + j);
                 if c > a.threshold {
                     match &mut open {
                         Some((_, last, max)) => {
@@ -270,9 +273,9 @@ impl Windows {
             }
         }
         // Keep the values from `windows` on (k - 1 of them) of the values held then `r`.
-        if windows >= self.buf.len() {
+        if windows >= held {
             self.buf.clear();
-            self.buf.extend_from_slice(&r[windows - (n - r.len())..]);
+            self.buf.extend_from_slice(&r[windows - held..]);
         } else {
             self.buf.drain(..windows);
             self.buf.extend_from_slice(r);
