@@ -228,14 +228,20 @@ impl Windows {
         // The prefix sums of the values held (the last k - 1 of the blocks before) then `r`, in
         // that order, written in place: `r` itself is not copied into `buf`, only the k - 1 values
         // the next block's windows start in (a block is 4096 values, a window a few dozen).
-        // (`extend` over the chain runs its two halves as two loops, with no capacity check.)
+        // Two plain loops with the sum in a local: as the state of an `extend` closure it lived in
+        // memory (a load, an add and a store on one chain a value, 4 % of a request in perf).
         self.prefix.clear();
-        self.prefix.push(0.0);
+        self.prefix.resize(n + 1, 0.0);
+        let (held_sums, r_sums) = self.prefix[1..].split_at_mut(held);
         let mut acc = 0.0;
-        self.prefix.extend(self.buf.iter().chain(r).map(|&v| {
+        for (p, &v) in held_sums.iter_mut().zip(&self.buf) {
             acc += v;
-            acc
-        }));
+            *p = acc;
+        }
+        for (p, &v) in r_sums.iter_mut().zip(r) {
+            acc += v;
+            *p = acc;
+        }
         let scale = 1000.0 / k as f64;
         let windows = n - k + 1;
         let prefix = &self.prefix;
