@@ -108,22 +108,37 @@ impl TextReader {
         let mut p = start;
         if !self.plain.relaxed {
             p = if !WHITESPACE && Fields::<DEC>::reads(delimiter) {
-                self.lines(chunk, p, Fields::<DEC>::new(chunk, p, delimiter))
+                let fields = Fields::<DEC>::new(chunk, p, delimiter);
+                // Two columns (station and elevation, what most profiles hold) with the width
+                // known to the compiler: the fields read in straight-line code.
+                match width {
+                    2 => self.lines::<2>(chunk, p, fields),
+                    _ => self.lines::<0>(chunk, p, fields),
+                }
             } else {
-                self.lines(chunk, p, Scan::<DEC, WHITESPACE, false>(delimiter))
+                self.lines::<0>(chunk, p, Scan::<DEC, WHITESPACE, false>(delimiter))
             };
         }
-        let relaxed = self.lines(chunk, p, Scan::<DEC, WHITESPACE, true>(delimiter));
+        let relaxed = self.lines::<0>(chunk, p, Scan::<DEC, WHITESPACE, true>(delimiter));
         self.plain.relaxed |= relaxed > p;
         relaxed
     }
 
     /// The lines `reader` reads from `start`, in batches; where the first it does not read starts.
-    fn lines(&mut self, chunk: &[u8], start: usize, mut reader: impl ReadLine) -> usize {
+    /// `WIDTH` is the table's width when the caller knows it (0: any).
+    fn lines<const WIDTH: usize>(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        mut reader: impl ReadLine,
+    ) -> usize {
         let mut rows = self.table.columns[0].len();
         let mut p = start;
         loop {
-            let batch = &mut self.plain.batch[..];
+            let batch = match WIDTH {
+                0 => &mut self.plain.batch[..],
+                _ => &mut self.plain.batch[..WIDTH],
+            };
             let mut n = 0;
             while n < BATCH && rows + n < self.max_rows {
                 let Some(end) = reader.line(chunk, p, batch, n) else {
@@ -211,6 +226,28 @@ impl<'a, const DEC: u8> Fields<'a, DEC> {
     }
 }
 
+impl<const DEC: u8> Fields<'_, DEC> {
+    /// The field at `chunk[p..]` that the delimiter ends: its number and where the delimiter is.
+    #[inline(always)]
+    fn inner(&mut self, chunk: &[u8], p: usize) -> Option<(f64, usize)> {
+        let q = self.ends.next()?;
+        let (v, end) = plain_decimal::<DEC>(chunk, p)?;
+        (end == q && chunk[q] == self.delimiter).then_some((v, q))
+    }
+
+    /// The line's last field at `chunk[p..]` (the line from `start`), which the newline ends,
+    /// maybe after a `\r`: its number and where the newline is.
+    #[inline(always)]
+    fn last(&mut self, chunk: &[u8], p: usize, start: usize) -> Option<(f64, usize)> {
+        let q = self.ends.next()?;
+        let (v, end) = plain_decimal::<DEC>(chunk, p)?;
+        let ended = chunk[q] == b'\n'
+            && (end == q || (end + 1 == q && chunk[end] == b'\r'))
+            && q - start <= MAX_LINE_BYTES;
+        ended.then_some((v, q))
+    }
+}
+
 impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
     #[inline(always)]
     fn line(
@@ -220,25 +257,25 @@ impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
         batch: &mut [[f64; BATCH]],
         n: usize,
     ) -> Option<usize> {
-        let last = batch.len() - 1;
+        // Two columns as straight-line code (the compiler does not unroll the loop below even
+        // when the caller fixes the width).
+        if let [first, second] = batch {
+            let (v, q) = self.inner(chunk, start)?;
+            first[n] = v;
+            let (v, q) = self.last(chunk, q + 1, start)?;
+            second[n] = v;
+            return Some(q + 1);
+        }
+        let (last, columns) = batch.split_last_mut()?;
         let mut p = start;
-        for (c, column) in batch.iter_mut().enumerate() {
-            let q = self.ends.next()?;
-            let (v, end) = plain_decimal::<DEC>(chunk, p)?;
+        for column in columns {
+            let (v, q) = self.inner(chunk, p)?;
             column[n] = v;
-            let ended = if c < last {
-                end == q && chunk[q] == self.delimiter
-            } else {
-                chunk[q] == b'\n'
-                    && (end == q || (end + 1 == q && chunk[end] == b'\r'))
-                    && q - start <= MAX_LINE_BYTES
-            };
-            if !ended {
-                return None;
-            }
             p = q + 1;
         }
-        Some(p)
+        let (v, q) = self.last(chunk, p, start)?;
+        last[n] = v;
+        Some(q + 1)
     }
 }
 
