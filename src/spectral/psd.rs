@@ -8,9 +8,10 @@
 
 use super::{positive, InvalidInput};
 use num_complex::Complex64;
-use realfft::RealFftPlanner;
 use serde::Serialize;
 use utoipa::ToSchema;
+
+mod setup;
 
 /// The shortest wavelength band the default segment must resolve: 1/0.011 m (ISO 8608's lowest
 /// spatial frequency).
@@ -146,7 +147,7 @@ pub struct Welch {
 /// Welch's one-sided density PSD of `z` at spacing `dx` with `nperseg`-sample segments, as
 /// `scipy.signal.welch` with a periodic Hann window, 50 % overlap and linear detrend.
 ///
-/// The FFT is planned once and every buffer reused across segments.
+/// The FFT is planned once a segment length ([`setup`]) and every buffer reused across segments.
 ///
 /// # Panics
 /// When `nperseg` is below 2 or above `z.len()` ([`road_psd`] checks the segment first).
@@ -268,7 +269,7 @@ fn density_scale(acc: &mut [f64], dx: f64, n: usize, sum_w2: f64, segments: usiz
 /// Each Welch segment of `z` detrended, windowed and transformed, passed in order to `visit`
 /// (its index and its rfft); returns the segment count and sum w^2.
 ///
-/// The FFT is planned once and every buffer reused across segments.
+/// The FFT is planned once a segment length ([`setup`]) and every buffer reused across segments.
 fn segment_spectra(
     z: &[f64],
     nperseg: usize,
@@ -283,18 +284,19 @@ fn segment_spectra(
     let hop = n - n / 2;
     let segments = (z.len() - n) / hop + 1;
 
-    // Periodic Hann window w_j = 0.5 - 0.5 cos(2 pi j / N), and w_j t_j with t_j = j - (N-1)/2 for
-    // the detrend: y_j - mean - beta t_j, beta = sum(t y) / sum(t^2), is the least-squares residual.
-    let centre = 0.5 * (n as f64 - 1.0);
-    let t: Vec<f64> = (0..n).map(|j| j as f64 - centre).collect();
-    let window: Vec<f64> = (0..n)
-        .map(|j| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * j as f64 / n as f64).cos())
-        .collect();
-    let wt: Vec<f64> = window.iter().zip(&t).map(|(w, tj)| w * tj).collect();
-    let sum_t2: f64 = t.iter().map(|tj| tj.powi(2)).sum();
-    let sum_w2: f64 = window.iter().map(|w| w * w).sum();
-
-    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    // The periodic Hann window w_j and w_j t_j with t_j = j - (N-1)/2 for the detrend:
+    // y_j - mean - beta t_j, beta = sum(t y) / sum(t^2), is the least-squares residual.
+    let setup = setup::for_length(n);
+    let setup::Setup {
+        t,
+        window,
+        wt,
+        sum_t2,
+        sum_w2,
+        fft,
+        ..
+    } = &*setup;
+    let (sum_t2, sum_w2) = (*sum_t2, *sum_w2);
     let mut input = fft.make_input_vec();
     let mut spectrum = fft.make_output_vec();
     let mut scratch = fft.make_scratch_vec();
@@ -303,7 +305,7 @@ fn segment_spectra(
         let origin = seg[0];
         let mean = sum_y / n as f64;
         let beta = sum_ty / sum_t2;
-        for (((x, &y), &w), &wtj) in input.iter_mut().zip(seg).zip(&window).zip(&wt) {
+        for (((x, &y), &w), &wtj) in input.iter_mut().zip(seg).zip(window).zip(wt) {
             *x = w * ((y - origin) - mean) - beta * wtj;
         }
         fft.process_with_scratch(&mut input, &mut spectrum, &mut scratch)
@@ -316,14 +318,14 @@ fn segment_spectra(
     let mut s = 0;
     while s + SUM_LANES <= segments {
         let starts: [usize; SUM_LANES] = std::array::from_fn(|l| (s + l) * hop);
-        let sums = detrend_sums(z, starts, &t);
+        let sums = detrend_sums(z, starts, t);
         for (l, (start, sum)) in starts.into_iter().zip(sums).enumerate() {
             one_segment(s + l, &z[start..start + n], sum);
         }
         s += SUM_LANES;
     }
     for s in s..segments {
-        let [sum] = detrend_sums(z, [s * hop], &t);
+        let [sum] = detrend_sums(z, [s * hop], t);
         one_segment(s, &z[s * hop..s * hop + n], sum);
     }
     (segments, sum_w2)
