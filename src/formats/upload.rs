@@ -139,6 +139,12 @@ impl UploadReader {
     pub fn feed(&mut self, chunk: &[u8]) -> Result<(), UploadError> {
         match &mut self.state {
             State::Detecting(held) => {
+                // A first chunk that tells the format is read as it is, not copied first.
+                if held.is_empty() {
+                    if let Some(format) = detect(chunk, false) {
+                        return self.start(format, chunk);
+                    }
+                }
                 held.extend_from_slice(chunk);
                 if let Some(format) = detect(held, false) {
                     let held = std::mem::take(held);

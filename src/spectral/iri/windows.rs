@@ -230,9 +230,11 @@ impl Windows {
         // the next block's windows start in (a block is 4096 values, a window a few dozen).
         // Two plain loops with the sum in a local: as the state of an `extend` closure it lived in
         // memory (a load, an add and a store on one chain a value, 4 % of a request in perf).
-        self.prefix.clear();
-        self.prefix.resize(n + 1, 0.0);
-        let (held_sums, r_sums) = self.prefix[1..].split_at_mut(held);
+        // (Grown, never cleared: a block's sums overwrite the last block's, with no zeroing.)
+        if self.prefix.len() < n + 1 {
+            self.prefix.resize(n + 1, 0.0);
+        }
+        let (held_sums, r_sums) = self.prefix[1..=n].split_at_mut(held);
         let mut acc = 0.0;
         for (p, &v) in held_sums.iter_mut().zip(&self.buf) {
             acc += v;
@@ -244,7 +246,7 @@ impl Windows {
         }
         let scale = 1000.0 / k as f64;
         let windows = n - k + 1;
-        let prefix = &self.prefix;
+        let prefix = &self.prefix[..=n];
         // The mean of a window from the prefix sums at its two ends.
         let between = |start: f64, end: f64| (end - start) * scale;
         let mean = |j: usize| between(prefix[j], prefix[j + k]);
