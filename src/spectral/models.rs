@@ -1,11 +1,13 @@
-//! The frequency models of the last few (vehicle, grid) pairs analysed, kept: a service answers
-//! the same vehicle on the same grid request after request (the default half-car on the default
-//! grid, a fleet's preset), and the model (one complex LU per frequency) is the same bits each
-//! time. Kept only on an exact match of every number's bits, so a kept model gives exactly the
-//! answer a new one would.
+//! The frequency models of the last few (vehicle, grid) pairs analysed, and the modal tables of
+//! the last few vehicles, kept: a service answers the same vehicle on the same grid request after
+//! request (the default half-car on the default grid, a fleet's preset), and the model (one
+//! complex LU per frequency) and the table (an eigendecomposition) are the same bits each time.
+//! Kept only on an exact match of every number's bits, so a kept one gives exactly the answer a
+//! new one would.
 
 use super::ride::FrequencyModel;
-use super::vehicle::{System, Wheel};
+use super::vehicle::{modes, Mode, System, Wheel};
+use super::InvalidInput;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 
@@ -33,6 +35,34 @@ pub fn frequency_model(system: System, freqs: &[f64]) -> Arc<FrequencyModel> {
         kept.truncate(KEPT_MODELS);
     }
     m
+}
+
+/// Modal tables kept (with their systems), the most recently used first: the table was 0.23 M
+/// of the 13.5 M instructions of a request of the load bench's profile.
+pub const KEPT_TABLES: usize = 8;
+
+static KEPT_MODES: Mutex<VecDeque<(System, Vec<Mode>)>> = Mutex::new(VecDeque::new());
+
+/// The modal table of `system` ([`modes::modes`]): a kept one when the same bits were asked for
+/// before, otherwise a new one (then kept; a refusal is not).
+///
+/// # Errors
+/// As [`modes::modes`].
+pub fn modal_table(system: &System) -> Result<Vec<Mode>, InvalidInput> {
+    if let Ok(mut kept) = KEPT_MODES.lock() {
+        if let Some(i) = kept.iter().position(|(s, _)| same_system(s, system)) {
+            let entry = kept.remove(i).expect("a position found in the deque");
+            let table = entry.1.clone();
+            kept.push_front(entry);
+            return Ok(table);
+        }
+    }
+    let table = modes::modes(system)?;
+    if let Ok(mut kept) = KEPT_MODES.lock() {
+        kept.push_front((system.clone(), table.clone()));
+        kept.truncate(KEPT_TABLES);
+    }
+    Ok(table)
 }
 
 fn same_bits(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item = f64>) -> bool {
@@ -116,5 +146,25 @@ mod tests {
         let mut other = freqs.clone();
         other[7] = f64::from_bits(other[7].to_bits() + 1);
         assert!(!Arc::ptr_eq(&a, &frequency_model(system.clone(), &other)));
+    }
+
+    /// A kept table is the one a new decomposition gives, for the system asked for: two systems
+    /// asked for in turn (one stiffer spring) each get their own table.
+    #[test]
+    fn a_kept_modal_table_is_the_tables_of_its_own_system() {
+        let soft = HalfCar::default().system();
+        let mut stiff = soft.clone();
+        let k = stiff
+            .stiffness
+            .iter()
+            .position(|&v| v > 0.0)
+            .expect("a positive stiffness");
+        stiff.stiffness.as_mut_slice()[k] *= 1.5;
+        for _ in 0..2 {
+            for system in [&soft, &stiff] {
+                assert_eq!(modal_table(system).unwrap(), modes::modes(system).unwrap());
+            }
+        }
+        assert_ne!(modal_table(&soft).unwrap(), modal_table(&stiff).unwrap());
     }
 }

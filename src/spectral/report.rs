@@ -13,7 +13,7 @@ use super::psd::{self, PsdOptions, RoadPsd};
 use super::response::{self, FrequencyGrid, Road, SpeedResponse, Speeds, TwoTracks};
 use super::sweep::{self, SpeedRange, SweepRow};
 use super::time::drive::{self, TimeDomainOptions, TimeRoad};
-use super::vehicle::{modes, Mode, Model, Parameters};
+use super::vehicle::{Mode, Model, Parameters};
 use super::InvalidInput;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -279,7 +279,7 @@ pub fn analyze(
         ));
     }
     let system = vehicle.system();
-    let modes = modes::modes(&system)?;
+    let modes = models::modal_table(&system)?;
     let model = models::frequency_model(system, &options.frequency.frequencies());
     // A vehicle on axles runs its left wheels on the first track and its right wheels on the
     // second; the half-car, and any vehicle on one track, on the (mean) PSD.
