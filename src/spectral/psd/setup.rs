@@ -1,6 +1,6 @@
 //! What every Welch segment of one length uses, whatever the profile: the detrend's abscissae,
 //! the window, their products, two sums and the FFT's plan. Built once a length and kept for the
-//! requests after (planning the transform and computing the window were 230 k of the 14 M
+//! requests after (planning the transform and computing the window were 0.3 M of the 14 M
 //! instructions of a request of the load bench's 20 k-sample profile); the values are those a
 //! fresh build gives, so the estimate is the same to the bit.
 //!
@@ -52,31 +52,40 @@ impl Setup {
     }
 }
 
-/// The setups kept, the most recently used last.
-static KEPT_SETUPS: Mutex<Vec<Arc<Setup>>> = Mutex::new(Vec::new());
+/// Setups kept, the most recently used last.
+struct Kept(Mutex<Vec<Arc<Setup>>>);
+
+/// The service's setups.
+static KEPT_SETUPS: Kept = Kept(Mutex::new(Vec::new()));
 
 /// The setup for segments of `n` samples: a kept one, or a new one (then kept in place of the
 /// least recently used).
 pub(super) fn for_length(n: usize) -> Arc<Setup> {
-    // A panic elsewhere while the lock was held leaves whole `Arc`s behind: still good.
-    let kept = || KEPT_SETUPS.lock().unwrap_or_else(PoisonError::into_inner);
-    {
-        let mut setups = kept();
-        if let Some(i) = setups.iter().position(|s| s.n == n) {
-            let s = setups.remove(i);
-            setups.push(Arc::clone(&s));
-            return s;
+    KEPT_SETUPS.for_length(n)
+}
+
+impl Kept {
+    fn for_length(&self, n: usize) -> Arc<Setup> {
+        // A panic elsewhere while the lock was held leaves whole `Arc`s behind: still good.
+        let kept = || self.0.lock().unwrap_or_else(PoisonError::into_inner);
+        {
+            let mut setups = kept();
+            if let Some(i) = setups.iter().position(|s| s.n == n) {
+                let s = setups.remove(i);
+                setups.push(Arc::clone(&s));
+                return s;
+            }
         }
+        // Built outside the lock: other requests need not wait for it.
+        let s = Arc::new(Setup::new(n));
+        let mut setups = kept();
+        setups.retain(|k| k.n != n);
+        if setups.len() >= KEPT {
+            setups.remove(0);
+        }
+        setups.push(Arc::clone(&s));
+        s
     }
-    // Built outside the lock: other requests need not wait for it.
-    let s = Arc::new(Setup::new(n));
-    let mut setups = kept();
-    setups.retain(|k| k.n != n);
-    if setups.len() >= KEPT {
-        setups.remove(0);
-    }
-    setups.push(Arc::clone(&s));
-    s
 }
 
 #[cfg(test)]
@@ -85,13 +94,26 @@ mod tests {
 
     #[test]
     fn at_most_kept_lengths_are_kept_and_a_kept_one_is_shared() {
-        let a = for_length(48);
-        assert!(Arc::ptr_eq(&a, &for_length(48)), "a kept setup is shared");
-        for n in 49..49 + KEPT {
-            for_length(n);
+        let kept = Kept(Mutex::new(Vec::new()));
+        let a = kept.for_length(48);
+        assert!(
+            Arc::ptr_eq(&a, &kept.for_length(48)),
+            "a kept setup is shared"
+        );
+        for n in 49..49 + KEPT - 1 {
+            kept.for_length(n);
         }
-        assert!(KEPT_SETUPS.lock().unwrap().len() <= KEPT);
-        assert!(!Arc::ptr_eq(&a, &for_length(48)), "the oldest was let go");
+        assert!(
+            Arc::ptr_eq(&a, &kept.for_length(48)),
+            "still kept: 4 lengths"
+        );
+        kept.for_length(100);
+        kept.for_length(101);
+        assert_eq!(kept.0.lock().unwrap().len(), KEPT);
+        // 48, used again after 51, outlived 49 and 50, the least recently used.
+        let lengths: Vec<usize> = kept.0.lock().unwrap().iter().map(|s| s.n).collect();
+        assert_eq!(lengths, [51, 48, 100, 101]);
+        assert_eq!(kept.for_length(49).n, 49);
     }
 
     #[test]
