@@ -238,7 +238,7 @@ fn the_time_domain_page_states_the_constants_the_code_uses() {
 fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
     use ridespec::http::compress::{
         gzip::BLOCK_BYTES, BROTLI_QUALITY, GZIP_LEVEL, GZIP_LITERALS_FROM_BYTES,
-        MIN_COMPRESS_BYTES, STATIC_ENTRIES, ZSTD_HASH_LOG, ZSTD_LEVEL,
+        MIN_COMPRESS_BYTES, STATIC_ENTRIES, ZSTD_HASH_LOG, ZSTD_LARGE_LEVEL, ZSTD_LEVEL,
     };
     let text = page("docs/compression.md")
         .split_whitespace()
@@ -248,6 +248,7 @@ fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
         format!("`MIN_COMPRESS_BYTES` = {} KiB", MIN_COMPRESS_BYTES / 1024),
         format!("`STATIC_ENTRIES` = {STATIC_ENTRIES} entries"),
         format!("(`ZSTD_LEVEL` = {ZSTD_LEVEL},"),
+        format!("(`ZSTD_LARGE_LEVEL` = {ZSTD_LARGE_LEVEL},"),
         format!("2^{ZSTD_HASH_LOG} entries (`ZSTD_HASH_LOG` = {ZSTD_HASH_LOG},"),
         format!("**br {BROTLI_QUALITY}**"),
         format!(

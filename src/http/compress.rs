@@ -9,7 +9,8 @@
 //!   when `identity;q=0` (or `*;q=0`) refuses it and nothing else is acceptable, and that is what
 //!   this service does: an answer the client may decline beats a 406 it cannot.
 //! * [`Encoded::new`] compresses a body at the levels [`ZSTD_LEVEL`], [`BROTLI_QUALITY`] and
-//!   [`GZIP_LEVEL`], gzip as literals only ([`gzip`]) from [`GZIP_LITERALS_FROM_BYTES`]
+//!   [`GZIP_LEVEL`], gzip as literals only ([`gzip`]) and zstd at [`ZSTD_LARGE_LEVEL`] from
+//!   [`GZIP_LITERALS_FROM_BYTES`]
 //!   (chosen by measuring ratio against CPU on the 201 KB answer of a 20 k-sample
 //!   profile: docs/compression.md), or leaves it as it is under [`MIN_COMPRESS_BYTES`]. Handlers
 //!   call it inside [`Compute::run`](super::compute::Compute::run), with the analysis: the
@@ -45,9 +46,15 @@ pub mod gzip;
 /// would cost more than the bytes saved (problem documents, summaries, health).
 pub const MIN_COMPRESS_BYTES: usize = 1024;
 
-/// zstd's level (its fast levels are negative). See docs/compression.md for the measurement
-/// behind each level.
+/// zstd's level (its fast levels are negative) for answers under [`GZIP_LITERALS_FROM_BYTES`]
+/// and the static answers. See docs/compression.md for the measurement behind each level.
 pub const ZSTD_LEVEL: i32 = -7;
+
+/// zstd's level for an answer computed per request from [`GZIP_LITERALS_FROM_BYTES`] on (a
+/// report): two thirds of -7's CPU for 7 % more bytes there, where the coding is a quarter of
+/// the request (docs/compression.md); on a table or a chart it loses a sixth to a quarter of the
+/// ratio for a few hundredths of a millisecond, so they keep [`ZSTD_LEVEL`].
+pub const ZSTD_LARGE_LEVEL: i32 = -20;
 
 /// Whether zstd Huffman-codes the literals whatever the level (its fast levels otherwise leave
 /// them as they are, and a report is mostly literals: digits).
@@ -70,7 +77,8 @@ pub const GZIP_LEVEL: u32 = 1;
 
 /// From this size a gzip answer computed per request is literals only, Huffman-coded per block
 /// ([`gzip::gzip`]): a report's digits compress by their entropy coding, and deflate's match
-/// search at level 1 cost six times as much for 5 % fewer bytes (docs/compression.md).
+/// search at level 1 cost six times as much for 5 % fewer bytes (docs/compression.md). A zstd
+/// one is coded at [`ZSTD_LARGE_LEVEL`] from the same size.
 pub const GZIP_LITERALS_FROM_BYTES: usize = 64 * 1024;
 
 /// How many compressed static answers (path and coding) are kept at most; past it, one is
@@ -200,11 +208,11 @@ pub fn compress(coding: Coding, body: &[u8]) -> std::io::Result<Vec<u8>> {
     encode(coding, body, body.len() >= GZIP_LITERALS_FROM_BYTES)
 }
 
-/// `body` in `coding`, gzip as literals only when `literals_only`.
-fn encode(coding: Coding, body: &[u8], literals_only: bool) -> std::io::Result<Vec<u8>> {
+/// `body` in `coding`; when `large`, gzip as literals only and zstd at [`ZSTD_LARGE_LEVEL`].
+fn encode(coding: Coding, body: &[u8], large: bool) -> std::io::Result<Vec<u8>> {
     match coding {
         Coding::Identity => Ok(body.to_vec()),
-        Coding::Zstd => zstd_compress(body),
+        Coding::Zstd => zstd_compress(body, large),
         Coding::Br => {
             let mut out = Vec::with_capacity(body.len() / 4);
             {
@@ -219,7 +227,7 @@ fn encode(coding: Coding, body: &[u8], literals_only: bool) -> std::io::Result<V
             }
             Ok(out)
         }
-        Coding::Gzip if literals_only => Ok(gzip::gzip(body)),
+        Coding::Gzip if large => Ok(gzip::gzip(body)),
         Coding::Gzip => {
             let mut e = flate2::write::GzEncoder::new(
                 Vec::with_capacity(body.len() / 4),
@@ -232,27 +240,32 @@ fn encode(coding: Coding, body: &[u8], literals_only: bool) -> std::io::Result<V
 }
 
 thread_local! {
-    /// This thread's zstd context, made at its first answer and kept: `zstd::bulk::compress`
-    /// allocated and cleared one (its match tables) for every answer.
-    static ZSTD_CONTEXT: RefCell<Option<zstd::bulk::Compressor<'static>>> =
-        const { RefCell::new(None) };
+    /// This thread's zstd contexts, at [`ZSTD_LEVEL`] and [`ZSTD_LARGE_LEVEL`], each made at its
+    /// first answer and kept: `zstd::bulk::compress` allocated and cleared one (its match
+    /// tables) for every answer.
+    static ZSTD_CONTEXTS: RefCell<[Option<zstd::bulk::Compressor<'static>>; 2]> =
+        const { RefCell::new([None, None]) };
 }
 
-/// `body` as one zstd frame at [`ZSTD_LEVEL`], literals Huffman-coded as
-/// [`ZSTD_HUFFMAN_LITERALS`] says, on this thread's context.
-fn zstd_compress(body: &[u8]) -> std::io::Result<Vec<u8>> {
-    ZSTD_CONTEXT.with_borrow_mut(|context| {
+/// `body` as one zstd frame at [`ZSTD_LARGE_LEVEL`] when `large`, else [`ZSTD_LEVEL`], literals
+/// Huffman-coded as [`ZSTD_HUFFMAN_LITERALS`] says, on this thread's context for the level.
+fn zstd_compress(body: &[u8], large: bool) -> std::io::Result<Vec<u8>> {
+    ZSTD_CONTEXTS.with_borrow_mut(|contexts| {
+        let (context, level) = match large {
+            true => (&mut contexts[1], ZSTD_LARGE_LEVEL),
+            false => (&mut contexts[0], ZSTD_LEVEL),
+        };
         let context = match context {
             Some(c) => c,
-            None => context.insert(zstd_context()?),
+            None => context.insert(zstd_context(level)?),
         };
         context.compress(body)
     })
 }
 
-fn zstd_context() -> std::io::Result<zstd::bulk::Compressor<'static>> {
+fn zstd_context(level: i32) -> std::io::Result<zstd::bulk::Compressor<'static>> {
     use zstd::zstd_safe::{CParameter, ParamSwitch};
-    let mut c = zstd::bulk::Compressor::new(ZSTD_LEVEL)?;
+    let mut c = zstd::bulk::Compressor::new(level)?;
     if ZSTD_HUFFMAN_LITERALS {
         c.set_parameter(CParameter::LiteralCompressionMode(ParamSwitch::Enable))?;
     }
