@@ -251,9 +251,10 @@ thread_local! {
 /// Huffman-coded as [`ZSTD_HUFFMAN_LITERALS`] says, on this thread's context for the level.
 fn zstd_compress(body: &[u8], large: bool) -> std::io::Result<Vec<u8>> {
     ZSTD_CONTEXTS.with_borrow_mut(|contexts| {
-        let (context, level) = match large {
-            true => (&mut contexts[1], ZSTD_LARGE_LEVEL),
-            false => (&mut contexts[0], ZSTD_LEVEL),
+        let (context, level) = if large {
+            (&mut contexts[1], ZSTD_LARGE_LEVEL)
+        } else {
+            (&mut contexts[0], ZSTD_LEVEL)
         };
         let context = match context {
             Some(c) => c,
