@@ -108,37 +108,22 @@ impl TextReader {
         let mut p = start;
         if !self.plain.relaxed {
             p = if !WHITESPACE && Fields::<DEC>::reads(delimiter) {
-                let fields = Fields::<DEC>::new(chunk, p, delimiter);
-                // Two columns (station and elevation, what most profiles hold) with the width
-                // known to the compiler: the fields read in straight-line code.
-                match width {
-                    2 => self.lines::<2>(chunk, p, fields),
-                    _ => self.lines::<0>(chunk, p, fields),
-                }
+                self.lines(chunk, p, Fields::<DEC>::new(chunk, p, delimiter))
             } else {
-                self.lines::<0>(chunk, p, Scan::<DEC, WHITESPACE, false>(delimiter))
+                self.lines(chunk, p, Scan::<DEC, WHITESPACE, false>(delimiter))
             };
         }
-        let relaxed = self.lines::<0>(chunk, p, Scan::<DEC, WHITESPACE, true>(delimiter));
+        let relaxed = self.lines(chunk, p, Scan::<DEC, WHITESPACE, true>(delimiter));
         self.plain.relaxed |= relaxed > p;
         relaxed
     }
 
     /// The lines `reader` reads from `start`, in batches; where the first it does not read starts.
-    /// `WIDTH` is the table's width when the caller knows it (0: any).
-    fn lines<const WIDTH: usize>(
-        &mut self,
-        chunk: &[u8],
-        start: usize,
-        mut reader: impl ReadLine,
-    ) -> usize {
+    fn lines(&mut self, chunk: &[u8], start: usize, mut reader: impl ReadLine) -> usize {
         let mut rows = self.table.columns[0].len();
         let mut p = start;
         loop {
-            let batch = match WIDTH {
-                0 => &mut self.plain.batch[..],
-                _ => &mut self.plain.batch[..WIDTH],
-            };
+            let batch = &mut self.plain.batch[..];
             let mut n = 0;
             while n < BATCH && rows + n < self.max_rows {
                 let Some(end) = reader.line(chunk, p, batch, n) else {
@@ -257,8 +242,8 @@ impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
         batch: &mut [[f64; BATCH]],
         n: usize,
     ) -> Option<usize> {
-        // Two columns as straight-line code (the compiler does not unroll the loop below even
-        // when the caller fixes the width).
+        // Two columns (station and elevation, what most profiles hold) as straight-line code:
+        // the compiler does not unroll the loop below, which kept its state on the stack.
         if let [first, second] = batch {
             let (v, q) = self.inner(chunk, start)?;
             first[n] = v;
