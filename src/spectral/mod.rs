@@ -35,6 +35,7 @@ pub mod models;
 pub mod profile;
 mod profile_error;
 pub mod psd;
+mod recent;
 pub mod report;
 pub mod response;
 pub mod ride;

@@ -5,43 +5,31 @@
 //! Kept only on an exact match of every number's bits, so a kept one gives exactly the answer a
 //! new one would.
 
+use super::recent::Recent;
 use super::ride::FrequencyModel;
 use super::vehicle::{modes, Mode, System, Wheel};
 use super::InvalidInput;
-use std::collections::VecDeque;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
-/// Models kept, the most recently used first (the truck's, the largest, is about 350 KB).
+/// Models kept (the truck's, the largest, is about 350 KB).
 pub const KEPT_MODELS: usize = 8;
 
-static KEPT: Mutex<VecDeque<Arc<FrequencyModel>>> = Mutex::new(VecDeque::new());
+static KEPT: Recent<FrequencyModel> = Recent::new(KEPT_MODELS);
 
 /// The model of `system` on `freqs`: a kept one when the same bits were asked for before,
 /// otherwise [`FrequencyModel::new`]'s (then kept).
 pub fn frequency_model(system: System, freqs: &[f64]) -> Arc<FrequencyModel> {
-    let same = |m: &FrequencyModel| {
-        same_system(m.system(), &system) && same_bits(m.frequencies(), freqs.iter().copied())
-    };
-    if let Ok(mut kept) = KEPT.lock() {
-        if let Some(i) = kept.iter().position(|m| same(m)) {
-            let m = kept.remove(i).expect("a position found in the deque");
-            kept.push_front(Arc::clone(&m));
-            return m;
-        }
-    }
-    let m = Arc::new(FrequencyModel::new(system, freqs));
-    if let Ok(mut kept) = KEPT.lock() {
-        kept.push_front(Arc::clone(&m));
-        kept.truncate(KEPT_MODELS);
-    }
-    m
+    KEPT.get_or_make(
+        |m| same_system(m.system(), &system) && same_bits(m.frequencies(), freqs.iter().copied()),
+        || FrequencyModel::new(system.clone(), freqs),
+    )
 }
 
-/// Modal tables kept (with their systems), the most recently used first: the table was 0.23 M
-/// of the 13.5 M instructions of a request of the load bench's profile.
+/// Modal tables kept (with their systems): the table was 0.23 M of the 13.5 M instructions of a
+/// request of the load bench's profile.
 pub const KEPT_TABLES: usize = 8;
 
-static KEPT_MODES: Mutex<VecDeque<(System, Vec<Mode>)>> = Mutex::new(VecDeque::new());
+static KEPT_MODES: Recent<(System, Vec<Mode>)> = Recent::new(KEPT_TABLES);
 
 /// The modal table of `system` ([`modes::modes`]): a kept one when the same bits were asked for
 /// before, otherwise a new one (then kept; a refusal is not).
@@ -49,20 +37,11 @@ static KEPT_MODES: Mutex<VecDeque<(System, Vec<Mode>)>> = Mutex::new(VecDeque::n
 /// # Errors
 /// As [`modes::modes`].
 pub fn modal_table(system: &System) -> Result<Vec<Mode>, InvalidInput> {
-    if let Ok(mut kept) = KEPT_MODES.lock() {
-        if let Some(i) = kept.iter().position(|(s, _)| same_system(s, system)) {
-            let entry = kept.remove(i).expect("a position found in the deque");
-            let table = entry.1.clone();
-            kept.push_front(entry);
-            return Ok(table);
-        }
-    }
-    let table = modes::modes(system)?;
-    if let Ok(mut kept) = KEPT_MODES.lock() {
-        kept.push_front((system.clone(), table.clone()));
-        kept.truncate(KEPT_TABLES);
-    }
-    Ok(table)
+    let kept = KEPT_MODES.get_or_try_make(
+        |(s, _)| same_system(s, system),
+        || Ok((system.clone(), modes::modes(system)?)),
+    )?;
+    Ok(kept.1.clone())
 }
 
 fn same_bits(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item = f64>) -> bool {

@@ -9,8 +9,9 @@
 //!
 //! [`MAX_SEGMENT_SAMPLES`]: super::MAX_SEGMENT_SAMPLES
 
+use crate::spectral::recent::Recent;
 use realfft::{RealFftPlanner, RealToComplex};
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::Arc;
 
 /// Segment lengths kept.
 pub(super) const KEPT: usize = 4;
@@ -52,40 +53,13 @@ impl Setup {
     }
 }
 
-/// Setups kept, the most recently used last.
-struct Kept(Mutex<Vec<Arc<Setup>>>);
-
 /// The service's setups.
-static KEPT_SETUPS: Kept = Kept(Mutex::new(Vec::new()));
+static KEPT_SETUPS: Recent<Setup> = Recent::new(KEPT);
 
 /// The setup for segments of `n` samples: a kept one, or a new one (then kept in place of the
 /// least recently used).
 pub(super) fn for_length(n: usize) -> Arc<Setup> {
-    KEPT_SETUPS.for_length(n)
-}
-
-impl Kept {
-    fn for_length(&self, n: usize) -> Arc<Setup> {
-        // A panic elsewhere while the lock was held leaves whole `Arc`s behind: still good.
-        let kept = || self.0.lock().unwrap_or_else(PoisonError::into_inner);
-        {
-            let mut setups = kept();
-            if let Some(i) = setups.iter().position(|s| s.n == n) {
-                let s = setups.remove(i);
-                setups.push(Arc::clone(&s));
-                return s;
-            }
-        }
-        // Built outside the lock: other requests need not wait for it.
-        let s = Arc::new(Setup::new(n));
-        let mut setups = kept();
-        setups.retain(|k| k.n != n);
-        if setups.len() >= KEPT {
-            setups.remove(0);
-        }
-        setups.push(Arc::clone(&s));
-        s
-    }
+    KEPT_SETUPS.get_or_make(|s| s.n == n, || Setup::new(n))
 }
 
 #[cfg(test)]
@@ -94,26 +68,21 @@ mod tests {
 
     #[test]
     fn at_most_kept_lengths_are_kept_and_a_kept_one_is_shared() {
-        let kept = Kept(Mutex::new(Vec::new()));
-        let a = kept.for_length(48);
-        assert!(
-            Arc::ptr_eq(&a, &kept.for_length(48)),
-            "a kept setup is shared"
-        );
+        let kept = Recent::new(KEPT);
+        let for_length = |n: usize| kept.get_or_make(|s: &Setup| s.n == n, || Setup::new(n));
+        let a = for_length(48);
+        assert!(Arc::ptr_eq(&a, &for_length(48)), "a kept setup is shared");
         for n in 49..49 + KEPT - 1 {
-            kept.for_length(n);
+            for_length(n);
         }
-        assert!(
-            Arc::ptr_eq(&a, &kept.for_length(48)),
-            "still kept: 4 lengths"
-        );
-        kept.for_length(100);
-        kept.for_length(101);
-        assert_eq!(kept.0.lock().unwrap().len(), KEPT);
+        assert!(Arc::ptr_eq(&a, &for_length(48)), "still kept: 4 lengths");
+        for_length(100);
+        for_length(101);
+        assert_eq!(kept.kept().len(), KEPT);
         // 48, used again after 51, outlived 49 and 50, the least recently used.
-        let lengths: Vec<usize> = kept.0.lock().unwrap().iter().map(|s| s.n).collect();
+        let lengths: Vec<usize> = kept.kept().iter().map(|s| s.n).collect();
         assert_eq!(lengths, [51, 48, 100, 101]);
-        assert_eq!(kept.for_length(49).n, 49);
+        assert_eq!(for_length(49).n, 49);
     }
 
     #[test]
