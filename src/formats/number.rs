@@ -72,13 +72,15 @@ pub(crate) fn plain_decimal<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(f6
         }
     };
     // Both give 1 to 15 digits. i64 converts to f64 in one instruction, u64 does not on x86-64;
-    // the sign is set after the division so that "-0" stays -0.0.
+    // the sign is set after the division so that "-0" stays -0.0, by `copysign` on the
+    // quotient (never negative, so the same bits as setting its sign bit) in the vector
+    // registers, rather than by its bits in an integer register and back.
     let v = (mantissa as i64) as f64 / POW10[fraction];
-    Some((
-        f64::from_bits(v.to_bits() | (u64::from(negative) << 63)),
-        end,
-    ))
+    Some((v.copysign(SIGNS[usize::from(negative)]), end))
 }
+
+/// The sign a plain decimal's value takes, `+` or `-`.
+const SIGNS: [f64; 2] = [1.0, -1.0];
 
 /// `b'0'` in every byte: a load XORed with it holds each digit's value in its byte.
 const ZEROS: u64 = 0x3030_3030_3030_3030;
