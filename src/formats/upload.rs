@@ -138,13 +138,16 @@ impl UploadReader {
     /// [`ErdReader::feed`]); a CRG upload over [`MAX_CRG_BYTES`].
     pub fn feed(&mut self, chunk: &[u8]) -> Result<(), UploadError> {
         match &mut self.state {
-            State::Detecting(held) => {
-                // A first chunk that tells the format is read as it is, not copied first.
-                if held.is_empty() {
-                    if let Some(format) = detect(chunk, false) {
-                        return self.start(format, chunk);
-                    }
+            // A first chunk that tells the format is read as it is, not copied first; one that
+            // does not is held (and not looked at again until more comes).
+            State::Detecting(held) if held.is_empty() => match detect(chunk, false) {
+                Some(format) => self.start(format, chunk),
+                None => {
+                    held.extend_from_slice(chunk);
+                    Ok(())
                 }
+            },
+            State::Detecting(held) => {
                 held.extend_from_slice(chunk);
                 if let Some(format) = detect(held, false) {
                     let held = std::mem::take(held);

@@ -59,7 +59,12 @@ static KEPT_SETUPS: Recent<Setup> = Recent::new(KEPT);
 /// The setup for segments of `n` samples: a kept one, or a new one (then kept in place of the
 /// least recently used).
 pub(super) fn for_length(n: usize) -> Arc<Setup> {
-    KEPT_SETUPS.get_or_make(|s| s.n == n, || Setup::new(n))
+    for_length_in(&KEPT_SETUPS, n)
+}
+
+/// [`for_length`] with the setups kept in `kept` (the tests' own, apart from the service's).
+fn for_length_in(kept: &Recent<Setup>, n: usize) -> Arc<Setup> {
+    kept.get_or_make(|s| s.n == n, || Setup::new(n))
 }
 
 #[cfg(test)]
@@ -69,7 +74,7 @@ mod tests {
     #[test]
     fn at_most_kept_lengths_are_kept_and_a_kept_one_is_shared() {
         let kept = Recent::new(KEPT);
-        let for_length = |n: usize| kept.get_or_make(|s: &Setup| s.n == n, || Setup::new(n));
+        let for_length = |n: usize| for_length_in(&kept, n);
         let a = for_length(48);
         assert!(Arc::ptr_eq(&a, &for_length(48)), "a kept setup is shared");
         for n in 49..49 + KEPT - 1 {
