@@ -237,14 +237,6 @@ pub(crate) async fn decode(
 mod tests {
     use super::*;
 
-    fn headers(values: &[&str]) -> HeaderMap {
-        let mut h = HeaderMap::new();
-        for v in values {
-            h.append(header::CONTENT_ENCODING, HeaderValue::from_str(v).unwrap());
-        }
-        h
-    }
-
     #[test]
     fn codings_are_read_as_rfc_9110_says() {
         for (values, want) in [
@@ -262,7 +254,10 @@ mod tests {
             (&["gzip, br"][..], None),
             (&["zstd"][..], None),
         ] {
-            let got = coding(&headers(values));
+            let got = coding(&crate::http::header_values(
+                header::CONTENT_ENCODING,
+                values,
+            ));
             match want {
                 Some(c) => assert_eq!(got.unwrap(), c, "{values:?}"),
                 None => {

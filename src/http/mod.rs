@@ -126,3 +126,14 @@ pub fn app_with_state(settings: &Settings, state: AppState) -> Router {
         }))
         .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
 }
+
+/// A header map with `name` once for each of `values`, in order: the request the tests of a
+/// header's reader ([`encoding`], [`compress`]'s negotiation) hand it.
+#[cfg(test)]
+pub(crate) fn header_values(name: header::HeaderName, values: &[&str]) -> axum::http::HeaderMap {
+    let mut h = axum::http::HeaderMap::new();
+    for v in values {
+        h.append(&name, HeaderValue::from_str(v).unwrap());
+    }
+    h
+}

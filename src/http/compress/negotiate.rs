@@ -125,14 +125,9 @@ impl<S: Send + Sync> FromRequestParts<S> for AcceptEncoding {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use axum::http::HeaderValue;
 
     fn pick(values: &[&str]) -> Coding {
-        let mut h = HeaderMap::new();
-        for v in values {
-            h.append(header::ACCEPT_ENCODING, HeaderValue::from_str(v).unwrap());
-        }
-        negotiate(&h)
+        negotiate(&crate::http::header_values(header::ACCEPT_ENCODING, values))
     }
 
     #[test]
