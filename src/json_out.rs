@@ -34,7 +34,8 @@ pub fn to_vec<T: Serialize + ?Sized>(value: &T) -> Result<Vec<u8>, serde_json::E
     // The serializer owns the buffer (not `&mut Buf`): through `&mut W` every write went
     // through std's forwarding `write_all`, not inlined (2.6 % of a request in perf).
     let mut serializer = serde_json::Serializer::new(Buf(Vec::with_capacity(start + start / 16)));
-    value.serialize(&mut serializer)?;
+    // The compact form, so a kept value's JSON text is the text it would write.
+    crate::spectral::kept::json_text(|| value.serialize(&mut serializer))?;
     let buf = serializer.into_inner().0;
     LAST_LEN.set(buf.len());
     Ok(buf)

@@ -13,6 +13,7 @@
 //! * [`response`] — speed-dependent inertance with the wheelbase delay, and the ride response to a road.
 //! * [`ride`] — the per-speed figures behind every response and sweep row (one solve per frequency).
 //! * [`models`] — the frequency models of the last few (vehicle, grid) pairs analysed, kept.
+//! * [`kept`] — a value many reports share (a kept model's grid and spectra), its JSON written once.
 //! * [`comfort`] — ISO 2631-1 weightings, weighted RMS at a seat, vibration total value, reactions.
 //! * [`roadholding`] — dynamic tyre load, DLC, contact-loss probability and suspension travel.
 //! * [`route`] — where the profile lies: latitude and longitude along its stations.
@@ -31,6 +32,7 @@ pub mod comfort;
 pub mod grid;
 pub mod iri;
 pub mod iso8608;
+pub mod kept;
 pub mod models;
 pub mod profile;
 mod profile_error;

@@ -102,6 +102,7 @@ fn same_system(a: &System, b: &System) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spectral::kept::Kept;
     use crate::spectral::vehicle::HalfCar;
 
     /// A kept model is the one asked for before; a system that differs in one bit (a -0.0
@@ -125,6 +126,90 @@ mod tests {
         let mut other = freqs.clone();
         other[7] = f64::from_bits(other[7].to_bits() + 1);
         assert!(!Arc::ptr_eq(&a, &frequency_model(system.clone(), &other)));
+    }
+
+    /// A kept model's spectra at a speed are the ones a new model computes, bit for bit, shared
+    /// by every report at that speed; a model keeps [`KEPT_SPECTRA_POINTS`] / points speeds at
+    /// most (the least recently asked go first), and none on a grid finer than that.
+    #[test]
+    fn kept_spectra_are_a_new_models_and_bounded() {
+        use crate::spectral::comfort::Comfort;
+        use crate::spectral::response::{responses_on, Road};
+        use crate::spectral::ride::KEPT_SPECTRA_POINTS;
+        use crate::spectral::vehicle::{preset, Model};
+        let road = Road::iso_class("C").unwrap();
+        let comfort = Comfort::default();
+        for vehicle in [Model::default(), preset("eom-full-car").unwrap()] {
+            let system = vehicle.system();
+            let freqs: Vec<f64> = (1..=400).map(|i| 0.05 * f64::from(i)).collect();
+            let kept = FrequencyModel::new(system.clone(), &freqs);
+            let speeds = [25.6, 80.0, 120.0];
+            let first = responses_on(&kept, &speeds, &road, &comfort);
+            let again = responses_on(&kept, &speeds, &road, &comfort);
+            let fresh = responses_on(&FrequencyModel::new(system, &freqs), &speeds, &road, &comfort);
+            for ((a, b), c) in first.iter().zip(&again).zip(&fresh) {
+                assert!(Kept::same(&a.vertical_inertance, &b.vertical_inertance));
+                assert!(Kept::same(&a.pitch_inertance, &b.pitch_inertance));
+                assert!(Kept::same(&a.frequency_hz, &b.frequency_hz));
+                for (x, y) in [
+                    (&a.vertical_inertance, &c.vertical_inertance),
+                    (&a.pitch_inertance, &c.pitch_inertance),
+                ]
+                .into_iter()
+                .chain(a.roll_inertance.iter().zip(&c.roll_inertance))
+                {
+                    assert!(same_bits(x.magnitude.iter().copied(), y.magnitude.iter().copied()));
+                    assert!(same_bits(x.phase_deg.iter().copied(), y.phase_deg.iter().copied()));
+                }
+                assert_eq!(a.roll_inertance.is_some(), vehicle.system().roll);
+                assert_eq!(b, c, "the whole response, road figures and all");
+            }
+            assert_eq!(kept.kept_speeds(), speeds.len());
+        }
+        // The bound: 16 speeds on 400 points; the 17th pushes out the least recently asked.
+        let system = HalfCar::default().system();
+        let freqs: Vec<f64> = (1..=400).map(|i| 0.05 * f64::from(i)).collect();
+        let model = FrequencyModel::new(system.clone(), &freqs);
+        let share = KEPT_SPECTRA_POINTS / freqs.len();
+        assert_eq!(share, 16);
+        let speeds: Vec<f64> = (1..=share + 1).map(|i| 5.0 * i as f64).collect();
+        let first = responses_on(&model, &speeds[..1], &road, &comfort);
+        responses_on(&model, &speeds[1..], &road, &comfort);
+        assert_eq!(model.kept_speeds(), share);
+        let later = responses_on(&model, &speeds[..1], &road, &comfort);
+        assert!(!Kept::same(&first[0].vertical_inertance, &later[0].vertical_inertance));
+        assert_eq!(first[0], later[0]);
+        // A grid of more points than the budget keeps none.
+        let fine: Vec<f64> = (1..=KEPT_SPECTRA_POINTS + 1).map(|i| 1e-3 * i as f64).collect();
+        let model = FrequencyModel::new(system, &fine);
+        let a = responses_on(&model, &[80.0], &Road::None, &comfort);
+        let b = responses_on(&model, &[80.0], &Road::None, &comfort);
+        assert_eq!(model.kept_speeds(), 0);
+        assert!(!Kept::same(&a[0].vertical_inertance, &b[0].vertical_inertance));
+        assert_eq!(a, b);
+    }
+
+    /// The JSON of a report whose spectra are kept, with their text, is the report's JSON as
+    /// serde_json writes it without the text: on the first answer and the ones after.
+    #[test]
+    fn a_report_with_kept_spectra_writes_the_same_bytes() {
+        use crate::spectral::synthetic::iso_profile;
+        use crate::spectral::vehicle::preset;
+        use crate::spectral::{analyze, AnalysisOptions, Model, Profile, Units};
+        let z = iso_profile(4000, 0.25, 64e-6, 2.0, 2011);
+        let profile = Profile::uniform(vec![z], 0.25, 0.0, Units::M).unwrap();
+        for vehicle in [Model::default(), preset("eom-full-car").unwrap()] {
+            for _ in 0..3 {
+                let report = analyze(&profile, &vehicle, &AnalysisOptions::default()).unwrap();
+                assert!(report.responses[0].vertical_inertance.magnitude.len() > 100);
+                assert_eq!(
+                    crate::json_out::to_vec(&report).unwrap(),
+                    serde_json::to_vec(&report).unwrap()
+                );
+            }
+            let report = analyze(&profile, &vehicle, &AnalysisOptions::default()).unwrap();
+            assert!(report.responses[0].vertical_inertance.has_text());
+        }
     }
 
     /// A kept table is the one a new decomposition gives, for the system asked for: two systems

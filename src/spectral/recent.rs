@@ -20,6 +20,11 @@ impl<T> Recent<T> {
         }
     }
 
+    /// The most values kept.
+    pub(crate) fn capacity(&self) -> usize {
+        self.capacity
+    }
+
     /// A kept value that `is` accepts, or `make`'s (then kept in place of the least recently
     /// used). `make` runs outside the lock, so other requests need not wait for it; a value it
     /// refuses is not kept.

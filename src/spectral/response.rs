@@ -10,6 +10,7 @@ use super::comfort::Comfort;
 use super::comfort::ComfortFigures;
 pub use super::grid::{FrequencyGrid, Scale, MAX_FREQUENCY_HZ, MAX_POINTS, MIN_FREQUENCY_HZ};
 use super::iso8608;
+use super::kept::Kept;
 use super::psd::RoadPsd;
 use super::ride::{self, FrequencyModel, RoadInput, SpeedFigures};
 use super::roadholding::{SuspensionTravel, TyreLoad};
@@ -96,15 +97,21 @@ pub struct SpeedResponse {
     pub speed_mps: f64,
     /// T = L / V (s), L front axle to rear axle.
     pub axle_delay_s: f64,
-    pub frequency_hz: Vec<f64>,
+    // The grid and the vehicle's spectra below are the vehicle's alone, the same for every road:
+    // shared by the reports of a kept model ([`Kept`]).
+    #[schema(value_type = Vec<f64>)]
+    pub frequency_hz: Kept<Vec<f64>>,
     /// Body heave acceleration at the CG per unit in-phase input at the front axle ((m/s^2)/m).
-    pub vertical_inertance: Spectrum,
+    #[schema(value_type = Spectrum)]
+    pub vertical_inertance: Kept<Spectrum>,
     /// Body pitch acceleration per unit in-phase input at the front axle ((rad/s^2)/m).
-    pub pitch_inertance: Spectrum,
+    #[schema(value_type = Spectrum)]
+    pub pitch_inertance: Kept<Spectrum>,
     /// Body roll acceleration per unit anti-phase input (left +1, right -1) at the front axle
     /// ((rad/s^2)/m); vehicles on axles only.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub roll_inertance: Option<Spectrum>,
+    #[schema(value_type = Option<Spectrum>)]
+    pub roll_inertance: Option<Kept<Spectrum>>,
     /// S_u(f) = G_d(f/V)/V (m^2/Hz; on two tracks the mean of theirs); `null` without a road,
     /// and outside the covered band.
     pub road_input_psd_m2_hz: Option<Vec<Option<f64>>>,
@@ -313,6 +320,14 @@ fn response_on(
         magnitude: xs.iter().map(|x| x.norm()).collect(),
         phase_deg: xs.iter().map(|x| x.arg().to_degrees()).collect(),
     };
+    // The same vehicle at the same speed: the same spectra, whatever the road.
+    let spectra = model.spectra_at(speed_kmh, || {
+        (
+            spectrum(&iz),
+            spectrum(&ith),
+            rolls.then(|| spectrum(&iph)),
+        )
+    });
     let with_road = !road.is_none();
     let SpeedFigures {
         covered_band_hz,
@@ -327,10 +342,10 @@ fn response_on(
         speed_kmh,
         speed_mps,
         axle_delay_s: model.wheelbase_m() / speed_mps,
-        frequency_hz: model.frequencies().collect(),
-        vertical_inertance: spectrum(&iz),
-        pitch_inertance: spectrum(&ith),
-        roll_inertance: rolls.then(|| spectrum(&iph)),
+        frequency_hz: model.grid().clone(),
+        vertical_inertance: spectra.vertical.clone(),
+        pitch_inertance: spectra.pitch.clone(),
+        roll_inertance: spectra.roll.clone(),
         vertical_acceleration_psd: with_road.then_some(gz),
         pitch_acceleration_psd: with_road.then_some(gth),
         roll_acceleration_psd: rolls.then(|| with_road.then_some(gph)),

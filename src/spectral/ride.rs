@@ -22,7 +22,7 @@ use super::comfort::ComfortFigures;
 use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
 use super::vehicle::{Kind, Track};
 use lines::Lines;
-pub use model::FrequencyModel;
+pub use model::{FrequencyModel, SpeedSpectra, KEPT_SPECTRA_POINTS};
 use model::PHASE_RESTART;
 use num_complex::Complex64;
 use pairs::Pairs;

@@ -3,16 +3,49 @@
 
 use super::pairs::Mirror;
 use crate::spectral::comfort::{WE, WK};
+use crate::spectral::kept::Kept;
+use crate::spectral::recent::Recent;
+use crate::spectral::response::Spectrum;
 use crate::spectral::vehicle::System;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
+use std::fmt;
+use std::sync::Arc;
+
+/// Grid points times speeds of inertance spectra one model keeps: the 16 listed speeds at most
+/// on the default 400-point grid, one speed on a 6 400-point grid, none on a finer one. With
+/// their JSON text, about 150 bytes a point and speed (three spectra, two series each, a
+/// vehicle that rolls): at most about 1 MB a model, 8 MB for the [`KEPT_MODELS`] kept.
+///
+/// [`KEPT_MODELS`]: crate::spectral::models::KEPT_MODELS
+pub const KEPT_SPECTRA_POINTS: usize = 6_400;
+
+/// A vehicle's inertance spectra at one speed: the vehicle's alone, the same for every road.
+#[derive(Debug)]
+pub struct SpeedSpectra {
+    speed_bits: u64,
+    pub vertical: Kept<Spectrum>,
+    pub pitch: Kept<Spectrum>,
+    /// Where the model rolls.
+    pub roll: Option<Kept<Spectrum>>,
+}
+
+/// The spectra of the last speeds asked of one model.
+struct KeptSpectra(Recent<SpeedSpectra>);
+
+impl fmt::Debug for KeptSpectra {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("KeptSpectra")
+    }
+}
 
 /// The speed-independent half of the ride response of one vehicle on one frequency grid.
 #[derive(Debug, Clone)]
 pub struct FrequencyModel {
     pub(super) system: System,
-    pub(super) freqs: Vec<f64>,
+    /// The grid, shared by the responses of every speed.
+    pub(super) freqs: Kept<Vec<f64>>,
     /// Receptance of every DOF to a unit input at each wheel: point p, wheel w, DOF j at
     /// `h[(p * wheels + w) * n + j]`.
     pub(super) h: Vec<Complex64>,
@@ -27,6 +60,9 @@ pub struct FrequencyModel {
     /// The step (Hz) of a grid equally spaced to rounding (every point within
     /// [`LINEAR_GRID_ULPS`] ulps of the highest frequency of f_0 + p step).
     pub(super) step_hz: Option<f64>,
+    /// At most [`KEPT_SPECTRA_POINTS`] / points speeds' spectra (shared by the model's clones,
+    /// which have its bits).
+    spectra: Arc<KeptSpectra>,
 }
 
 /// How far (in ulps of the highest frequency) a point may sit from f_0 + p step for the grid to
@@ -95,10 +131,49 @@ impl FrequencyModel {
             wk2: freqs.iter().map(|&f| WK.at(f).norm_sqr()).collect(),
             we2: freqs.iter().map(|&f| WE.at(f).norm_sqr()).collect(),
             system,
-            freqs: freqs.to_vec(),
+            freqs: Kept::new(freqs.to_vec()),
             h,
             tyre,
+            spectra: Arc::new(KeptSpectra(Recent::new(
+                KEPT_SPECTRA_POINTS / freqs.len().max(1),
+            ))),
         }
+    }
+
+    /// The grid's frequencies (Hz), as the responses hold them.
+    pub fn grid(&self) -> &Kept<Vec<f64>> {
+        &self.freqs
+    }
+
+    /// The inertance spectra at `speed_kmh`: the ones this model made before at the same speed
+    /// (bit for bit), or `make`'s (`vertical`, `pitch`, `roll`), kept while the model keeps fewer
+    /// than its share of [`KEPT_SPECTRA_POINTS`]. `make` must give the spectra of this model at
+    /// this speed: a kept one stands for it.
+    pub fn spectra_at(
+        &self,
+        speed_kmh: f64,
+        make: impl FnOnce() -> (Spectrum, Spectrum, Option<Spectrum>),
+    ) -> Arc<SpeedSpectra> {
+        let speed_bits = speed_kmh.to_bits();
+        let new = || {
+            let (vertical, pitch, roll) = make();
+            SpeedSpectra {
+                speed_bits,
+                vertical: Kept::new(vertical),
+                pitch: Kept::new(pitch),
+                roll: roll.map(Kept::new),
+            }
+        };
+        if self.spectra.0.capacity() == 0 {
+            return Arc::new(new());
+        }
+        self.spectra.0.get_or_make(|s| s.speed_bits == speed_bits, new)
+    }
+
+    /// How many speeds' spectra the model keeps.
+    #[cfg(test)]
+    pub(crate) fn kept_speeds(&self) -> usize {
+        self.spectra.0.kept().len()
     }
 
     /// The system the model solves.
