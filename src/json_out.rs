@@ -9,7 +9,12 @@
 //! are the same. The buffer starts at the size of the last answer written on the thread
 //! ([`to_vec`]), so that a large report is not grown by doubling (a copy at each step, and fresh
 //! pages to fault in).
+//!
+//! [`to_json`] also says where the answer holds kept texts ([`crate::spectral::kept`]: a kept
+//! model's grid and spectra, the same bytes answer after answer), for a coder to copy their
+//! coding in rather than code them again (`http::compress`).
 
+use crate::spectral::kept::Text;
 use serde::Serialize;
 use std::cell::Cell;
 use std::io;
@@ -30,20 +35,70 @@ thread_local! {
 /// # Errors
 /// What `serde_json::to_vec` refuses (a map with keys that are not strings).
 pub fn to_vec<T: Serialize + ?Sized>(value: &T) -> Result<Vec<u8>, serde_json::Error> {
+    Ok(to_json(value)?.bytes)
+}
+
+/// An answer's JSON text, and where in it the kept texts lie that a coder may copy in coded
+/// form ([`Text::derived`]).
+#[derive(Debug)]
+pub struct Json {
+    pub bytes: Vec<u8>,
+    /// The kept texts of at least [`MIN_SPAN_BYTES`], in order, none overlapping.
+    pub kept: Vec<Span>,
+}
+
+/// A kept text in an answer: `bytes[at..at + text.as_bytes().len()]` is the text.
+#[derive(Debug, Clone)]
+pub struct Span {
+    pub at: usize,
+    pub text: Text,
+}
+
+/// The shortest kept text an answer marks as a [`Span`]: a shorter one is coded with the bytes
+/// around it (a coded block or frame of its own would cost more than it saves).
+pub const MIN_SPAN_BYTES: usize = 1024;
+
+/// [`to_vec`]'s bytes, with the kept texts marked.
+///
+/// # Errors
+/// As [`to_vec`].
+pub fn to_json<T: Serialize + ?Sized>(value: &T) -> Result<Json, serde_json::Error> {
     let start = LAST_LEN.get().clamp(MIN_START_BYTES, MAX_START_BYTES);
     // The serializer owns the buffer (not `&mut Buf`): through `&mut W` every write went
     // through std's forwarding `write_all`, not inlined (2.6 % of a request in perf).
-    let mut serializer = serde_json::Serializer::new(Buf(Vec::with_capacity(start + start / 16)));
+    let mut serializer = serde_json::Serializer::new(Buf {
+        bytes: Vec::with_capacity(start + start / 16),
+        long: Vec::new(),
+    });
     // The compact form, so a kept value's JSON text is the text it would write.
-    crate::spectral::kept::json_text(|| value.serialize(&mut serializer))?;
-    let buf = serializer.into_inner().0;
-    LAST_LEN.set(buf.len());
-    Ok(buf)
+    let (written, texts) = crate::spectral::kept::json_text(|| value.serialize(&mut serializer));
+    written?;
+    let Buf { bytes, long } = serializer.into_inner();
+    LAST_LEN.set(bytes.len());
+    // Each kept text is written by one `write_all` of its own bytes: found among the long
+    // writes by its address, in order.
+    let mut kept = Vec::new();
+    let mut writes = long.iter();
+    for text in texts {
+        let t = text.as_bytes();
+        if t.len() < MIN_SPAN_BYTES {
+            continue;
+        }
+        let from = (t.as_ptr() as usize, t.len());
+        if let Some(&(at, _, _)) = writes.find(|&&(_, ptr, len)| (ptr, len) == from) {
+            kept.push(Span { at, text });
+        }
+    }
+    Ok(Json { bytes, kept })
 }
 
-/// A `Vec<u8>` taking short writes with inlined moves (see the module's documentation).
+/// A `Vec<u8>` taking short writes with inlined moves (see the module's documentation), and
+/// noting where each write of [`MIN_SPAN_BYTES`] or more went (offset, source address, length).
 #[derive(Debug, Default)]
-pub struct Buf(pub Vec<u8>);
+pub struct Buf {
+    pub bytes: Vec<u8>,
+    long: Vec<(usize, usize, usize)>,
+}
 
 impl Buf {
     /// Append `bytes`.
@@ -51,10 +106,14 @@ impl Buf {
     pub fn push(&mut self, bytes: &[u8]) {
         let n = bytes.len();
         if !(4..=32).contains(&n) {
-            self.0.extend_from_slice(bytes);
+            if n >= MIN_SPAN_BYTES {
+                self.long
+                    .push((self.bytes.len(), bytes.as_ptr() as usize, n));
+            }
+            self.bytes.extend_from_slice(bytes);
             return;
         }
-        let v = &mut self.0;
+        let v = &mut self.bytes;
         let len = v.len();
         // Room for 32 bytes, written over in part and cut back to `n`: two moves of 4, 8 or 16
         // bytes cover any length from 4 to 32 (head and tail overlapping in the middle).
@@ -103,11 +162,14 @@ mod tests {
         let source: Vec<u8> = (0..=255u8).cycle().take(200).collect();
         for prefix in 0..40 {
             for n in 0..=40 {
-                let mut b = Buf(source[100..100 + prefix].to_vec());
+                let mut b = Buf {
+                    bytes: source[100..100 + prefix].to_vec(),
+                    long: Vec::new(),
+                };
                 b.write_all(&source[..n]).unwrap();
                 let mut want = source[100..100 + prefix].to_vec();
                 want.extend_from_slice(&source[..n]);
-                assert_eq!(b.0, want, "prefix {prefix}, {n} bytes");
+                assert_eq!(b.bytes, want, "prefix {prefix}, {n} bytes");
             }
         }
     }

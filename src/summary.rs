@@ -1,6 +1,7 @@
 //! Shapes of the report for `include=`: the compact summary a dashboard tile shows, or a chosen
 //! list of its sections. Both are views of the one report, never a second computation.
 
+use crate::json_out::Json;
 use crate::spectral::comfort::ComfortReaction;
 use crate::spectral::iso8608::{FreeFit, Iso8608, RoughnessClass};
 use crate::spectral::report::{ProfileSummary, Report};
@@ -314,9 +315,17 @@ impl Serialize for Sections<'_> {
 /// # Errors
 /// A serialisation error (not expected: every field of the report serialises).
 pub fn to_json(report: &Report, include: &Include) -> Result<Vec<u8>, serde_json::Error> {
+    Ok(to_json_kept(report, include)?.bytes)
+}
+
+/// [`to_json`]'s text with its kept texts marked, for a coder to copy in coded form.
+///
+/// # Errors
+/// As [`to_json`].
+pub fn to_json_kept(report: &Report, include: &Include) -> Result<Json, serde_json::Error> {
     match include {
-        Include::Full => crate::json_out::to_vec(report),
-        Include::Summary => crate::json_out::to_vec(&summary(report)),
-        Include::Sections(names) => crate::json_out::to_vec(&Sections { report, names }),
+        Include::Full => crate::json_out::to_json(report),
+        Include::Summary => crate::json_out::to_json(&summary(report)),
+        Include::Sections(names) => crate::json_out::to_json(&Sections { report, names }),
     }
 }

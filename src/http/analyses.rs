@@ -293,20 +293,23 @@ fn analyse(
     let report = inputs.analyze()?;
     let internal = |e: serde_json::Error| AppError::Internal(e.to_string());
     let (body, kind) = match output {
-        Output::Json(include) => (summary::to_json(&report, include).map_err(internal)?, None),
+        Output::Json(include) => {
+            let json = summary::to_json_kept(&report, include).map_err(internal)?;
+            (Encoded::with_kept(coding, json)?, None)
+        }
         Output::Table(kind) => (
-            tables::table(*kind, &report)?.into_bytes(),
+            Encoded::new(coding, tables::table(*kind, &report)?.into_bytes())?,
             Some(Kind::Table(*kind)),
         ),
         Output::GeoJson { step_m } => {
             let route = inputs.route.as_ref().expect("checked by check_route");
             let body = crate::geo::to_bytes(&report, route, *step_m, "upload")
                 .map_err(|e| AppError::Internal(e.to_string()))?;
-            (body, Some(Kind::GeoJson))
+            (Encoded::new(coding, body)?, Some(Kind::GeoJson))
         }
     };
     Ok(Answer {
-        body: Encoded::new(coding, body)?,
+        body,
         kind,
         samples: inputs.samples(),
     })

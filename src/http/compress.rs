@@ -27,6 +27,7 @@
 
 use super::error::AppError;
 use super::AppState;
+use crate::json_out::{Json, Span};
 use axum::body::{Body, Bytes};
 use axum::extract::{Request, State};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
@@ -150,6 +151,36 @@ fn zstd_compress(body: &[u8], large: bool) -> std::io::Result<Vec<u8>> {
     })
 }
 
+/// Which of a kept text's derived forms ([`crate::spectral::kept::Text::derived`]) holds its
+/// gzip blocks, and which its zstd frame.
+const GZIP_FORM: usize = 0;
+const ZSTD_FORM: usize = 1;
+
+/// `body` as zstd frames at [`ZSTD_LARGE_LEVEL`]: each kept text's frame made once and kept
+/// with it, the bytes between in frames of their own.
+fn zstd_with_kept(body: &[u8], kept: &[Span]) -> std::io::Result<Vec<u8>> {
+    let mut out = Vec::with_capacity(body.len() / 2);
+    let mut at = 0;
+    for span in kept {
+        // A failure leaves the form empty (never kept as a frame): the whole body in one.
+        let frame = span.text.derived(ZSTD_FORM, |text| {
+            zstd_compress(text, true).map_or_else(|_| Box::default(), Vec::into_boxed_slice)
+        });
+        if frame.is_empty() {
+            return zstd_compress(body, true);
+        }
+        if span.at > at {
+            out.extend_from_slice(&zstd_compress(&body[at..span.at], true)?);
+        }
+        out.extend_from_slice(frame);
+        at = span.at + span.text.as_bytes().len();
+    }
+    if at < body.len() {
+        out.extend_from_slice(&zstd_compress(&body[at..], true)?);
+    }
+    Ok(out)
+}
+
 fn zstd_context(level: i32) -> std::io::Result<zstd::bulk::Compressor<'static>> {
     use zstd::zstd_safe::{CParameter, ParamSwitch};
     let mut c = zstd::bulk::Compressor::new(level)?;
@@ -182,6 +213,38 @@ impl Encoded {
         }
         let body = compress(coding, &body)
             .map_err(|e| AppError::Internal(format!("{} compression: {e}", coding.name())))?;
+        Ok(Self { body, coding })
+    }
+
+    /// [`Encoded::new`] for a JSON answer with kept texts in it ([`Json::kept`]): in gzip or
+    /// zstd from [`GZIP_LITERALS_FROM_BYTES`], each kept text's coding is made once, kept with
+    /// the text and copied in ([`gzip::gzip_with_kept`]; for zstd a frame of its own, between
+    /// frames of the bytes around it: RFC 8878 §3.1, a zstd stream is one or more frames, whose
+    /// contents follow each other); anything else as [`Encoded::new`] codes it.
+    ///
+    /// # Errors
+    /// As [`Encoded::new`].
+    pub fn with_kept(coding: Coding, json: Json) -> Result<Self, AppError> {
+        let Json { bytes: body, kept } = json;
+        if kept.is_empty() || body.len() < GZIP_LITERALS_FROM_BYTES {
+            return Self::new(coding, body);
+        }
+        let coded = match coding {
+            Coding::Gzip => {
+                let parts: Vec<(usize, usize, &[u8])> = kept
+                    .iter()
+                    .map(|s| {
+                        let coded = s.text.derived(GZIP_FORM, gzip::kept_blocks);
+                        (s.at, s.text.as_bytes().len(), coded)
+                    })
+                    .collect();
+                Ok(gzip::gzip_with_kept(&body, &parts))
+            }
+            Coding::Zstd => zstd_with_kept(&body, &kept),
+            _ => return Self::new(coding, body),
+        };
+        let body =
+            coded.map_err(|e| AppError::Internal(format!("{} compression: {e}", coding.name())))?;
         Ok(Self { body, coding })
     }
 
@@ -289,5 +352,57 @@ mod tests {
         assert_eq!((e.coding, e.body), (Coding::Identity, small));
         let e = Encoded::new(Coding::Zstd, vec![b'a'; MIN_COMPRESS_BYTES]).unwrap();
         assert_eq!(e.coding, Coding::Zstd);
+    }
+
+    /// A report's JSON with its kept texts marked: each span is its text, and in every coding
+    /// the answer decodes (flate2's gzip, zstd's reference decoder across frames, brotli) to the
+    /// JSON's bytes, on the first answer, when the kept codings are made, and on the ones after,
+    /// which copy them; gzip stays one member.
+    #[test]
+    fn answers_with_kept_texts_decode_to_their_json() {
+        use crate::spectral::synthetic::iso_profile;
+        use crate::spectral::vehicle::preset;
+        use crate::spectral::{analyze, AnalysisOptions, Model, Profile, Units};
+        use std::io::Read;
+        let z = iso_profile(8000, 0.25, 64e-6, 2.0, 32);
+        let profile = Profile::uniform(vec![z], 0.25, 0.0, Units::M).unwrap();
+        for vehicle in [Model::default(), preset("eom-full-car").unwrap()] {
+            let report = analyze(&profile, &vehicle, &AnalysisOptions::default()).unwrap();
+            for round in 0..2 {
+                let json = crate::summary::to_json_kept(&report, &Default::default()).unwrap();
+                assert!(json.bytes.len() >= GZIP_LITERALS_FROM_BYTES);
+                // The grid and two spectra a speed (three with roll), of the default 3 speeds.
+                assert!(json.kept.len() >= 9, "{} kept", json.kept.len());
+                let mut end = 0;
+                for span in &json.kept {
+                    let t = span.text.as_bytes();
+                    assert!(span.at >= end && t.len() >= crate::json_out::MIN_SPAN_BYTES);
+                    assert!(json.bytes[span.at..span.at + t.len()] == *t);
+                    end = span.at + t.len();
+                }
+                let plain = json.bytes.clone();
+                for coding in [Coding::Gzip, Coding::Zstd, Coding::Br, Coding::Identity] {
+                    let json = crate::summary::to_json_kept(&report, &Default::default()).unwrap();
+                    let e = Encoded::with_kept(coding, json).unwrap();
+                    assert_eq!(e.coding, coding);
+                    let mut back = Vec::new();
+                    match coding {
+                        Coding::Gzip => {
+                            let mut d = flate2::read::GzDecoder::new(&e.body[..]);
+                            d.read_to_end(&mut back).unwrap();
+                            assert!(d.into_inner().is_empty(), "one gzip member");
+                        }
+                        Coding::Zstd => back = zstd::stream::decode_all(&e.body[..]).unwrap(),
+                        Coding::Br => {
+                            brotli::Decompressor::new(&e.body[..], 4096)
+                                .read_to_end(&mut back)
+                                .unwrap();
+                        }
+                        Coding::Identity => back = e.body,
+                    }
+                    assert!(back == plain, "{round}: {coding:?} decodes to other bytes");
+                }
+            }
+        }
     }
 }

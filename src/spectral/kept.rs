@@ -15,7 +15,7 @@
 
 use serde::{Serialize, Serializer};
 use serde_json::value::RawValue;
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::ops::Deref;
 use std::sync::{Arc, OnceLock};
@@ -26,7 +26,48 @@ pub struct Kept<T>(Arc<Shared<T>>);
 struct Shared<T> {
     value: T,
     /// `None` for a value serde_json refuses (not expected: every kept value is numbers).
-    text: OnceLock<Option<Box<RawValue>>>,
+    text: OnceLock<Option<Text>>,
+}
+
+/// How many forms of a kept text another layer may keep with it ([`Text::derived`]): the
+/// service's compressed answers keep its gzip and its zstd coding.
+pub const DERIVED_FORMS: usize = 2;
+
+/// A kept value's JSON text, shared by the answers that hold it, with the forms another layer
+/// derives from it (a compressed answer's coding of it), each made once.
+#[derive(Clone)]
+pub struct Text(Arc<TextShared>);
+
+struct TextShared {
+    json: Box<RawValue>,
+    derived: [OnceLock<Box<[u8]>>; DERIVED_FORMS],
+}
+
+impl Text {
+    /// The JSON text, as an answer holds it.
+    pub fn as_bytes(&self) -> &[u8] {
+        self.0.json.get().as_bytes()
+    }
+
+    /// Form `slot` (below [`DERIVED_FORMS`]) of the text: `make`'s of the text, made at the first
+    /// call and kept. Every caller of one slot must make the same form.
+    ///
+    /// # Panics
+    /// If `slot` is [`DERIVED_FORMS`] or more.
+    pub fn derived(&self, slot: usize, make: impl FnOnce(&[u8]) -> Box<[u8]>) -> &[u8] {
+        self.0.derived[slot].get_or_init(|| make(self.as_bytes()))
+    }
+
+    /// Whether both are the one shared text.
+    pub fn same(a: &Self, b: &Self) -> bool {
+        Arc::ptr_eq(&a.0, &b.0)
+    }
+}
+
+impl fmt::Debug for Text {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Text({} bytes)", self.as_bytes().len())
+    }
 }
 
 impl<T> Kept<T> {
@@ -79,12 +120,16 @@ impl<T: PartialEq> PartialEq for Kept<T> {
 impl<T: Serialize> Serialize for Kept<T> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         if JSON_TEXT.get() {
-            let text = self
-                .0
-                .text
-                .get_or_init(|| serde_json::value::to_raw_value(&self.0.value).ok());
+            let text = self.0.text.get_or_init(|| {
+                let json = serde_json::value::to_raw_value(&self.0.value).ok()?;
+                Some(Text(Arc::new(TextShared {
+                    json,
+                    derived: Default::default(),
+                })))
+            });
             if let Some(text) = text {
-                return text.serialize(serializer);
+                WRITTEN.with_borrow_mut(|w| w.push(text.clone()));
+                return text.0.json.serialize(serializer);
             }
         }
         self.0.value.serialize(serializer)
@@ -94,21 +139,33 @@ impl<T: Serialize> Serialize for Kept<T> {
 thread_local! {
     /// Set while [`json_text`] runs on this thread.
     static JSON_TEXT: Cell<bool> = const { Cell::new(false) };
+    /// The texts written while it runs, in order.
+    static WRITTEN: RefCell<Vec<Text>> = const { RefCell::new(Vec::new()) };
 }
 
-/// `write()` with every [`Kept`] value serialised as its kept JSON text: for a `write` that
-/// serialises to serde_json's compact JSON, and nothing else (to a pretty or any other
-/// serializer, the text would be that of another format).
-pub fn json_text<R>(write: impl FnOnce() -> R) -> R {
-    /// Restores the flag however `write` ends.
-    struct Restore(bool);
+/// `write()` with every [`Kept`] value serialised as its kept JSON text, and the texts it wrote,
+/// in the order written: for a `write` that serialises to serde_json's compact JSON, and
+/// nothing else (to a pretty or any other serializer, the text would be that of another format).
+pub fn json_text<R>(write: impl FnOnce() -> R) -> (R, Vec<Text>) {
+    /// Restores the flag and an outer call's list however `write` ends.
+    struct Restore {
+        flag: bool,
+        outer: Vec<Text>,
+    }
     impl Drop for Restore {
         fn drop(&mut self) {
-            JSON_TEXT.set(self.0);
+            JSON_TEXT.set(self.flag);
+            WRITTEN.set(std::mem::take(&mut self.outer));
         }
     }
-    let _restore = Restore(JSON_TEXT.replace(true));
-    write()
+    let restore = Restore {
+        flag: JSON_TEXT.replace(true),
+        outer: WRITTEN.take(),
+    };
+    let r = write();
+    let written = WRITTEN.take();
+    drop(restore);
+    (r, written)
 }
 
 #[cfg(test)]
@@ -152,7 +209,16 @@ mod tests {
         assert_eq!(serde_json::to_vec(&kept).unwrap(), want);
         assert!(!kept.grid.has_text(), "outside json_text, no text is kept");
         for _ in 0..2 {
-            assert_eq!(json_text(|| serde_json::to_vec(&kept).unwrap()), want);
+            let (bytes, written) = json_text(|| serde_json::to_vec(&kept).unwrap());
+            assert_eq!(bytes, want);
+            // The grid three times (once as itself, twice in `b`), then the empty one.
+            assert_eq!(written.len(), 4);
+            assert!(Text::same(&written[0], &written[1]) && Text::same(&written[0], &written[3]));
+            assert_eq!(written[2].as_bytes(), b"[]");
+            assert_eq!(
+                written[0].as_bytes(),
+                &serde_json::to_vec(&*kept.grid).unwrap()[..]
+            );
             assert!(kept.grid.has_text());
         }
         // Once it has its text, the other serializers still get the value.
@@ -171,7 +237,16 @@ mod tests {
         let caught = std::panic::catch_unwind(|| json_text(|| panic!("inside")));
         assert!(caught.is_err());
         assert!(!JSON_TEXT.get());
-        json_text(|| json_text(|| ()));
-        assert!(!JSON_TEXT.get(), "nested: the outer call restores what it found");
+        let kept = Kept::new(vec![1.5]);
+        let ((inner, _), outer) = json_text(|| {
+            serde_json::to_vec(&kept).unwrap();
+            json_text(|| serde_json::to_vec(&kept).unwrap())
+        });
+        assert_eq!(inner, b"[1.5]");
+        assert_eq!(outer.len(), 1, "the inner call's texts are its own");
+        assert!(
+            !JSON_TEXT.get(),
+            "nested: the outer call restores what it found"
+        );
     }
 }

@@ -146,7 +146,12 @@ mod tests {
             let speeds = [25.6, 80.0, 120.0];
             let first = responses_on(&kept, &speeds, &road, &comfort);
             let again = responses_on(&kept, &speeds, &road, &comfort);
-            let fresh = responses_on(&FrequencyModel::new(system, &freqs), &speeds, &road, &comfort);
+            let fresh = responses_on(
+                &FrequencyModel::new(system, &freqs),
+                &speeds,
+                &road,
+                &comfort,
+            );
             for ((a, b), c) in first.iter().zip(&again).zip(&fresh) {
                 assert!(Kept::same(&a.vertical_inertance, &b.vertical_inertance));
                 assert!(Kept::same(&a.pitch_inertance, &b.pitch_inertance));
@@ -158,8 +163,14 @@ mod tests {
                 .into_iter()
                 .chain(a.roll_inertance.iter().zip(&c.roll_inertance))
                 {
-                    assert!(same_bits(x.magnitude.iter().copied(), y.magnitude.iter().copied()));
-                    assert!(same_bits(x.phase_deg.iter().copied(), y.phase_deg.iter().copied()));
+                    assert!(same_bits(
+                        x.magnitude.iter().copied(),
+                        y.magnitude.iter().copied()
+                    ));
+                    assert!(same_bits(
+                        x.phase_deg.iter().copied(),
+                        y.phase_deg.iter().copied()
+                    ));
                 }
                 assert_eq!(a.roll_inertance.is_some(), vehicle.system().roll);
                 assert_eq!(b, c, "the whole response, road figures and all");
@@ -177,15 +188,23 @@ mod tests {
         responses_on(&model, &speeds[1..], &road, &comfort);
         assert_eq!(model.kept_speeds(), share);
         let later = responses_on(&model, &speeds[..1], &road, &comfort);
-        assert!(!Kept::same(&first[0].vertical_inertance, &later[0].vertical_inertance));
+        assert!(!Kept::same(
+            &first[0].vertical_inertance,
+            &later[0].vertical_inertance
+        ));
         assert_eq!(first[0], later[0]);
         // A grid of more points than the budget keeps none.
-        let fine: Vec<f64> = (1..=KEPT_SPECTRA_POINTS + 1).map(|i| 1e-3 * i as f64).collect();
+        let fine: Vec<f64> = (1..=KEPT_SPECTRA_POINTS + 1)
+            .map(|i| 1e-3 * i as f64)
+            .collect();
         let model = FrequencyModel::new(system, &fine);
         let a = responses_on(&model, &[80.0], &Road::None, &comfort);
         let b = responses_on(&model, &[80.0], &Road::None, &comfort);
         assert_eq!(model.kept_speeds(), 0);
-        assert!(!Kept::same(&a[0].vertical_inertance, &b[0].vertical_inertance));
+        assert!(!Kept::same(
+            &a[0].vertical_inertance,
+            &b[0].vertical_inertance
+        ));
         assert_eq!(a, b);
     }
 

@@ -322,11 +322,7 @@ fn response_on(
     };
     // The same vehicle at the same speed: the same spectra, whatever the road.
     let spectra = model.spectra_at(speed_kmh, || {
-        (
-            spectrum(&iz),
-            spectrum(&ith),
-            rolls.then(|| spectrum(&iph)),
-        )
+        (spectrum(&iz), spectrum(&ith), rolls.then(|| spectrum(&iph)))
     });
     let with_road = !road.is_none();
     let SpeedFigures {

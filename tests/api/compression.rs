@@ -235,12 +235,42 @@ async fn gzip_codes_a_large_answer_as_literals_and_markup_with_matches() {
             plain.len()
         );
         let want = if literals {
-            gzip::gzip(&plain)
+            let kept = kept_in(&plain);
+            let parts: Vec<_> = kept.iter().map(|(at, n, c)| (*at, *n, &c[..])).collect();
+            gzip::gzip_with_kept(&plain, &parts)
         } else {
             deflated(&plain)
         };
         assert!(coded == want, "{what}: not the bytes of its gzip coder");
     }
+}
+
+/// Where the default car's kept texts (its grid and spectra at the default speeds, the same for
+/// every road) lie in `report`, with their literal blocks: found by searching for the texts of
+/// a report of another road, made here.
+fn kept_in(report: &[u8]) -> Vec<(usize, usize, Box<[u8]>)> {
+    use ridespec::http::compress::gzip;
+    use ridespec::spectral::synthetic::iso_profile;
+    use ridespec::spectral::{analyze, AnalysisOptions, Model, Profile, Units};
+    let z = iso_profile(4000, 0.25, 64e-6, 2.0, 7);
+    let profile = Profile::uniform(vec![z], 0.25, 0.0, Units::M).unwrap();
+    let other = analyze(&profile, &Model::default(), &AnalysisOptions::default()).unwrap();
+    let json = ridespec::summary::to_json_kept(&other, &Default::default()).unwrap();
+    assert!(
+        json.kept.len() >= 9,
+        "the grid and two spectra at each of 3 speeds"
+    );
+    let mut kept = Vec::new();
+    let mut from = 0;
+    for span in &json.kept {
+        let text = span.text.as_bytes();
+        let at = from
+            + memchr::memmem::find(&report[from..], text)
+                .unwrap_or_else(|| panic!("a kept text of {} bytes not in the report", text.len()));
+        kept.push((at, text.len(), gzip::kept_blocks(text)));
+        from = at + text.len();
+    }
+    kept
 }
 
 #[tokio::test]

@@ -376,3 +376,29 @@ test("the time domain: ticked, its figures per speed equal the API's and its cha
     await browser.close();
   }
 });
+
+// The browser's own decoder on a report: Chromium asks for zstd, and the report comes as zstd
+// frames (the kept texts' frames copied in, docs/compression.md); its text is the plain answer's,
+// on the first request and on the ones that copy the kept frames.
+test("the browser decodes a compressed report to the plain answer", async () => {
+  const body = (await readFile(profile)).toString();
+  const plain = await (await fetch(base + "/v1/analyses", {
+    method: "POST", headers: { "Content-Type": "text/plain", "Accept-Encoding": "identity" }, body,
+  })).text();
+  assert.ok(plain.length >= 64 * 1024, `${plain.length} bytes`);
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: flags });
+  try {
+    const page = await browser.newPage();
+    await page.goto(base + "/");
+    for (let i = 0; i < 3; i++) {
+      const [coding, text] = await page.evaluate(async (t) => {
+        const r = await fetch("/v1/analyses", { method: "POST", headers: { "Content-Type": "text/plain" }, body: t });
+        return [r.headers.get("content-encoding"), await r.text()];
+      }, body);
+      assert.equal(coding, "zstd");
+      assert.ok(text === plain, `request ${i}: ${text.length} bytes decoded, ${plain.length} plain`);
+    }
+  } finally {
+    await browser.close();
+  }
+});

@@ -41,6 +41,61 @@ pub fn gzip(body: &[u8]) -> Vec<u8> {
     gzip_in_blocks(body, BLOCK_BYTES)
 }
 
+/// [`gzip`]'s member for a `body` with kept texts in it: `kept` holds, in order and none
+/// overlapping, each one's offset in `body`, its length and its blocks ([`kept_blocks`], coded
+/// once and kept with the text); they are copied in, the bytes between coded as [`gzip`] codes a
+/// body. Literal-only blocks do not depend on each other, so a block coded apart reads the same
+/// wherever it lies in the stream: each copy starts at a byte boundary, reached by an empty
+/// stored block, and ends at one.
+pub fn gzip_with_kept(body: &[u8], kept: &[(usize, usize, &[u8])]) -> Vec<u8> {
+    let mut w = Writer::with_capacity(body.len() / 2 + 1024);
+    w.bytes(&HEADER);
+    let mut at = 0;
+    for &(start, len, coded) in kept {
+        literal_blocks(&mut w, &body[at..start], false);
+        if w.bits != 0 {
+            stored(&mut w, &[], false);
+        }
+        w.bytes(coded);
+        at = start + len;
+    }
+    literal_blocks(&mut w, &body[at..], true);
+    trailer(&mut w, body);
+    w.finish()
+}
+
+/// A kept text's literal blocks as [`gzip`] codes them, none final, ended at a byte boundary by
+/// an empty stored block: what [`gzip_with_kept`] copies in.
+pub fn kept_blocks(text: &[u8]) -> Box<[u8]> {
+    let mut w = Writer::with_capacity(text.len() / 2 + 1024);
+    literal_blocks(&mut w, text, false);
+    stored(&mut w, &[], false);
+    w.finish().into_boxed_slice()
+}
+
+/// `data` as blocks of at most [`BLOCK_BYTES`], the last final when `last` (nothing for no data
+/// unless `last`: then one empty stored block).
+fn literal_blocks(w: &mut Writer, data: &[u8], last: bool) {
+    if data.is_empty() {
+        if last {
+            stored(w, &[], true);
+        }
+        return;
+    }
+    let blocks = data.len().div_ceil(BLOCK_BYTES);
+    for (i, block) in data.chunks(BLOCK_BYTES).enumerate() {
+        self::block(w, block, last && i + 1 == blocks);
+    }
+}
+
+/// The member's end: CRC-32 and ISIZE of the whole body.
+fn trailer(w: &mut Writer, body: &[u8]) {
+    w.align();
+    w.bytes(&crc32fast::hash(body).to_le_bytes());
+    // ISIZE is the length modulo 2^32 (RFC 1952 §2.3.1).
+    w.bytes(&(body.len() as u32).to_le_bytes());
+}
+
 /// [`gzip`] with blocks of `block_bytes` (> 0).
 fn gzip_in_blocks(body: &[u8], block_bytes: usize) -> Vec<u8> {
     let mut w = Writer::with_capacity(body.len() + body.len() / 64 + 64);

@@ -15,8 +15,9 @@ use std::sync::Arc;
 
 /// Grid points times speeds of inertance spectra one model keeps: the 16 listed speeds at most
 /// on the default 400-point grid, one speed on a 6 400-point grid, none on a finer one. With
-/// their JSON text, about 150 bytes a point and speed (three spectra, two series each, a
-/// vehicle that rolls): at most about 1 MB a model, 8 MB for the [`KEPT_MODELS`] kept.
+/// their JSON text and its gzip and zstd codings, about 280 bytes a point and speed (three
+/// spectra, two series each, a vehicle that rolls): at most about 1.8 MB a model, 14 MB for the
+/// [`KEPT_MODELS`] kept.
 ///
 /// [`KEPT_MODELS`]: crate::spectral::models::KEPT_MODELS
 pub const KEPT_SPECTRA_POINTS: usize = 6_400;
@@ -167,7 +168,9 @@ impl FrequencyModel {
         if self.spectra.0.capacity() == 0 {
             return Arc::new(new());
         }
-        self.spectra.0.get_or_make(|s| s.speed_bits == speed_bits, new)
+        self.spectra
+            .0
+            .get_or_make(|s| s.speed_bits == speed_bits, new)
     }
 
     /// How many speeds' spectra the model keeps.

@@ -199,3 +199,56 @@ proptest::proptest! {
         round_trip(&bytes(seed, len, &alphabet));
     }
 }
+
+/// [`gzip_with_kept`] against flate2's decoder: texts kept at the start, at the end, side by
+/// side, across block sizes, between parts of every length from none up, decode to the body;
+/// a kept text's blocks coded once serve every member it is copied into.
+#[test]
+fn kept_blocks_copied_into_a_member_decode_to_the_body() {
+    let digits = b"0123456789.,-e[]";
+    let texts: Vec<Vec<u8>> = vec![
+        bytes(11, 1, digits),
+        bytes(12, 3000, digits),
+        bytes(13, BLOCK_BYTES, digits),
+        bytes(14, 2 * BLOCK_BYTES + 5, digits),
+        bytes(15, 5000, b"ab"),
+    ];
+    let coded: Vec<Box<[u8]>> = texts.iter().map(|t| kept_blocks(t)).collect();
+    for case in 0..200u64 {
+        let mut body = Vec::new();
+        let mut kept = Vec::new();
+        let mut s = case;
+        let mut next = |n: u64| {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (s >> 33) % n
+        };
+        for _ in 0..next(6) {
+            let gap = [0, 1, 7, 100, BLOCK_BYTES as u64 + 3][next(5) as usize];
+            body.extend_from_slice(&bytes(case, gap as usize, digits));
+            let k = next(texts.len() as u64) as usize;
+            kept.push((body.len(), texts[k].len(), &coded[k][..]));
+            body.extend_from_slice(&texts[k]);
+        }
+        if next(2) == 0 {
+            body.extend_from_slice(&bytes(case + 1, next(300) as usize, digits));
+        }
+        let member = gzip_with_kept(&body, &kept);
+        let mut back = Vec::new();
+        flate2::read::GzDecoder::new(&member[..])
+            .read_to_end(&mut back)
+            .unwrap_or_else(|e| panic!("case {case}: {e}"));
+        assert!(back == body, "case {case}: other bytes");
+        // One member, nothing after it.
+        let mut d = flate2::read::GzDecoder::new(&member[..]);
+        std::io::copy(&mut d, &mut std::io::sink()).unwrap();
+        assert!(
+            d.into_inner().is_empty(),
+            "case {case}: bytes after the member"
+        );
+    }
+    // Without kept texts, the member is `gzip`'s.
+    let body = bytes(16, 3 * BLOCK_BYTES + 11, digits);
+    assert_eq!(gzip_with_kept(&body, &[]), gzip(&body));
+}
