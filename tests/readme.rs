@@ -206,18 +206,6 @@ fn the_time_domain_page_states_the_constants_the_code_uses() {
         .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ");
-    // Thousands as the page writes them, with a space.
-    let spaced = |n: usize| {
-        let s = n.to_string();
-        let mut out = String::new();
-        for (i, c) in s.chars().enumerate() {
-            if i > 0 && (s.len() - i) % 3 == 0 {
-                out.push(' ');
-            }
-            out.push(c);
-        }
-        out
-    };
     for phrase in [
         format!("below {MIN_SAMPLE_RATE_HZ} samples per second"),
         format!("the {PEAKS} largest peaks"),
@@ -264,10 +252,31 @@ fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
             "`KEPT_MODELS` = {} (vehicle, grid) pairs",
             ridespec::spectral::models::KEPT_MODELS
         ),
+        format!(
+            "`KEPT_SPECTRA_POINTS` = {} points times speeds a model",
+            spaced(ridespec::spectral::ride::KEPT_SPECTRA_POINTS)
+        ),
+        format!(
+            "`MIN_SPAN_BYTES` = {} KiB",
+            ridespec::json_out::MIN_SPAN_BYTES / 1024
+        ),
     ] {
         assert!(
             text.contains(&phrase),
             "docs/compression.md lacks {phrase:?}"
         );
     }
+}
+
+/// `n` with its thousands set apart by spaces, as the docs write them (6 400).
+fn spaced(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
 }

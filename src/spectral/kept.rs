@@ -11,7 +11,9 @@
 //!
 //! The text is used only by [`json_text`]'s caller (the service's JSON writer, serde_json's
 //! compact form): to any other serializer (pretty JSON, `serde_json::to_value`) a kept value is
-//! the value itself, so every output has the bytes it would have without it.
+//! the value itself, so every output has the bytes it would have without it. The text ([`Text`])
+//! also keeps the forms another layer derives from it, each made once: a compressed answer's
+//! coding of it, copied into every answer that holds the text (`http::compress`).
 
 use serde::{Serialize, Serializer};
 use serde_json::value::RawValue;
