@@ -174,8 +174,35 @@ mod tests {
                 }
                 assert_eq!(a.roll_inertance.is_some(), vehicle.system().roll);
                 assert_eq!(b, c, "the whole response, road figures and all");
+                // The figures from kept factors, bit for bit.
+                let bits = |r: &crate::spectral::response::SpeedResponse| {
+                    let psd = |x: &Option<Vec<Option<f64>>>| {
+                        x.iter()
+                            .flatten()
+                            .flatten()
+                            .map(|v| v.to_bits())
+                            .collect::<Vec<_>>()
+                    };
+                    (
+                        r.vertical_acceleration_rms_m_s2.map(f64::to_bits),
+                        r.pitch_acceleration_rms_rad_s2.map(f64::to_bits),
+                        psd(&r.vertical_acceleration_psd),
+                        psd(&r.pitch_acceleration_psd),
+                        format!(
+                            "{:?} {:?} {:?}",
+                            r.comfort, r.tyre_load, r.suspension_travel_rms_m
+                        ),
+                    )
+                };
+                assert_eq!(bits(a), bits(c));
+                assert_eq!(bits(b), bits(c));
             }
             assert_eq!(kept.kept_speeds(), speeds.len());
+            // The half-car's road is one line (factors kept, one seat: the CG); the full car's
+            // model road has a line per wheel track (the figures by its quadratic form).
+            let one_line = vehicle.system().kind == crate::spectral::vehicle::Kind::HalfCar;
+            let factors = if one_line { speeds.len() } else { 0 };
+            assert_eq!(kept.kept_factors(), factors);
         }
         // The bound: 16 speeds on 400 points; the 17th pushes out the least recently asked.
         let system = HalfCar::default().system();
@@ -228,6 +255,19 @@ mod tests {
             }
             let report = analyze(&profile, &vehicle, &AnalysisOptions::default()).unwrap();
             assert!(report.responses[0].vertical_inertance.has_text());
+            // On the profile's measured PSD (one line, under the full car too): the figures
+            // of the kept model's kept factors are a new model's, bit for bit.
+            let fresh = crate::spectral::response::responses(
+                &vehicle,
+                &Default::default(),
+                &Default::default(),
+                &crate::spectral::response::Road::Measured(&report.psd),
+                &Default::default(),
+            );
+            assert_eq!(
+                serde_json::to_vec(&fresh).unwrap(),
+                serde_json::to_vec(&report.responses).unwrap()
+            );
         }
     }
 

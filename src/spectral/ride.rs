@@ -20,11 +20,13 @@
 
 use super::comfort::ComfortFigures;
 use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
-use super::vehicle::{Kind, Track};
+use super::vehicle::{Kind, System, Track};
 use lines::Lines;
 use model::PHASE_RESTART;
 pub use model::{FrequencyModel, SpeedSpectra, KEPT_SPECTRA_POINTS};
 use num_complex::Complex64;
+pub use one_line::SpeedFactors;
+use one_line::{one_line, vehicle_factors};
 use pairs::Pairs;
 pub use road::RoadInput;
 use road::{Components, InputKind};
@@ -32,6 +34,7 @@ use std::f64::consts::PI;
 
 mod lines;
 mod model;
+mod one_line;
 mod pairs;
 mod road;
 
@@ -131,9 +134,182 @@ pub struct Seat {
     pub y_m: f64,
 }
 
+/// Each wheel's phase e^(-i omega d_w / V) at the points of a grid, in order.
+struct Phases<'m> {
+    model: &'m FrequencyModel,
+    /// Each wheel's delay d_w / V.
+    delays: Vec<f64>,
+    /// A vehicle on axles on an equally spaced grid: each delay's rotation from one point to the
+    /// next. The half-car finds every phase from its frequency (its answers are the golden files').
+    rotation: Option<Vec<Complex64>>,
+    /// `None`: exactly 1 (a wheel at the front axle).
+    phase: Vec<Option<Complex64>>,
+}
+
+impl<'m> Phases<'m> {
+    fn new(model: &'m FrequencyModel, speed_mps: f64) -> Self {
+        let system = &model.system;
+        let delays: Vec<f64> = system
+            .wheels
+            .iter()
+            .map(|w| w.behind_front_m / speed_mps)
+            .collect();
+        let rotation = model
+            .step_hz
+            .filter(|_| system.kind == Kind::Axles)
+            .map(|step| {
+                delays
+                    .iter()
+                    .map(|d| Complex64::from_polar(1.0, -2.0 * PI * step * d))
+                    .collect()
+            });
+        Self {
+            model,
+            delays,
+            rotation,
+            phase: vec![None; system.wheels.len()],
+        }
+    }
+
+    /// The phases at point `p` (angular frequency `omega`), the points taken in order; the
+    /// phases shared by wheels at the same distance (an axle's).
+    fn at(&mut self, p: usize, omega: f64) -> &[Option<Complex64>] {
+        let wheels = &self.model.system.wheels;
+        let carried = self.rotation.as_ref().filter(|_| p % PHASE_RESTART != 0);
+        let (phase, delays) = (&mut self.phase, &self.delays);
+        for w in 0..wheels.len() {
+            phase[w] = if wheels[w].behind_front_m == 0.0 {
+                None
+            } else if w > 0 && delays[w] == delays[w - 1] {
+                phase[w - 1]
+            } else if let (Some(rot), Some(ph)) = (carried, phase[w]) {
+                Some(ph * rot[w])
+            } else {
+                Some(Complex64::from_polar(1.0, -omega * delays[w]))
+            };
+        }
+        &self.phase
+    }
+}
+
+/// The integrands of one road component of weight 1 at point `p` (in `layout`'s places): the
+/// body's, the weighted seat's and pitch's, each tyre force's and each travel's squared
+/// magnitude for the DOFs' receptance `response`, each wheel driven by `u(w)` (`None`: exactly
+/// 1). The PSDs of a component of weight s are these times s, each product as the sum takes it.
+#[allow(clippy::too_many_arguments)]
+fn unit_factors(
+    model: &FrequencyModel,
+    layout: &Layout,
+    seat: Seat,
+    p: usize,
+    w2: f64,
+    response: &[Complex64],
+    u: impl Fn(usize) -> Option<Complex64>,
+    out: &mut [f64],
+) {
+    let system = &model.system;
+    let tyre = &model.tyre[p * layout.wheels..(p + 1) * layout.wheels];
+    let az = response[0] * -w2;
+    let ath = response[1] * -w2;
+    out[Layout::VERTICAL] = az.norm_sqr();
+    out[Layout::PITCH] = ath.norm_sqr();
+    let mut seat_acc = az + ath * seat.x_m;
+    if system.roll {
+        let aph = response[2] * -w2;
+        out[Layout::ROLL] = aph.norm_sqr();
+        out[Layout::WEIGHTED_ROLL] = model.we2[p] * aph.norm_sqr();
+        if seat.y_m != 0.0 {
+            seat_acc += aph * seat.y_m;
+        }
+    }
+    out[Layout::WEIGHTED_SEAT] = model.wk2[p] * seat_acc.norm_sqr();
+    out[Layout::WEIGHTED_PITCH] = model.we2[p] * ath.norm_sqr();
+    for (w, wheel) in system.wheels.iter().enumerate() {
+        let zu = response[wheel.dof];
+        let relative = match u(w) {
+            None => 1.0 - zu,
+            Some(u) => u - zu,
+        };
+        out[layout.force(w)] = (tyre[w] * relative).norm_sqr();
+        let mut travel = Complex64::ZERO;
+        for (i, &(dof, coef)) in wheel.travel.iter().enumerate() {
+            travel = if i == 0 {
+                response[dof] * coef
+            } else if coef == -1.0 {
+                travel - response[dof]
+            } else {
+                travel + response[dof] * coef
+            };
+        }
+        out[layout.travel(w)] = travel.norm_sqr();
+    }
+}
+
+/// `g += unit * s` for each integrand (the roll's only where the model rolls).
+fn add_scaled(g: &mut [f64], unit: &[f64], s: f64, roll: bool) {
+    for (k, (g, &c)) in g.iter_mut().zip(unit).enumerate() {
+        if roll || (k != Layout::ROLL && k != Layout::WEIGHTED_ROLL) {
+            *g += c * s;
+        }
+    }
+}
+
+/// The trapezoid integrals over the covered points, in order.
+struct Trapezoid {
+    area: Vec<f64>,
+    previous: Option<(f64, Vec<f64>)>,
+    first: f64,
+    last: f64,
+    covered: usize,
+}
+
+impl Trapezoid {
+    fn new(integrands: usize) -> Self {
+        Self {
+            area: vec![0.0; integrands],
+            previous: None,
+            first: f64::NAN,
+            last: f64::NAN,
+            covered: 0,
+        }
+    }
+
+    /// A point the road does not cover: the next covered one starts a new piece.
+    fn gap(&mut self) {
+        self.previous = None;
+    }
+
+    /// A covered point at `f_hz` with integrands `g`.
+    fn add(&mut self, f_hz: f64, g: &[f64]) {
+        if let Some((f0, g0)) = &self.previous {
+            for ((area, g0), g) in self.area.iter_mut().zip(g0).zip(g) {
+                *area += 0.5 * (f_hz - f0) * (g0 + g);
+            }
+        }
+        if self.covered == 0 {
+            self.first = f_hz;
+        }
+        self.last = f_hz;
+        self.covered += 1;
+        match &mut self.previous {
+            Some((f0, g0)) => {
+                *f0 = f_hz;
+                g0.copy_from_slice(g);
+            }
+            None => self.previous = Some((f_hz, g.to_vec())),
+        }
+    }
+}
+
 /// The figures at `speed_kmh` with the seat at `seat`, calling `each` with the response at every
 /// grid point in order (the listed speeds keep the spectra; a sweep passes `spectra = false` and
 /// ignores them).
+///
+/// On a road of one line (a half-car's, or one measured track) the road is one component of
+/// weight S_u, so every integrand at a point is the vehicle's own factor ([`unit_factors`], at
+/// this speed and seat) times S_u: the factors are found once for the speed ([`one_line`]; kept
+/// with the model for a listed speed) and a point costs its S_u and the products, the same bits
+/// as forming each product at the point.
 pub fn speed_figures(
     model: &FrequencyModel,
     road: &RoadInput,
@@ -142,34 +318,24 @@ pub fn speed_figures(
     spectra: bool,
     mut each: impl FnMut(&PointResponse),
 ) -> SpeedFigures {
+    if road.line_y.len() == 1 {
+        let factors = if spectra {
+            model.factors_at(speed_kmh, seat, || vehicle_factors(model, speed_kmh, seat))
+        } else {
+            std::sync::Arc::new(vehicle_factors(model, speed_kmh, seat))
+        };
+        return one_line(model, road, speed_kmh, seat, &factors, spectra, each);
+    }
     let system = &model.system;
     let n = system.n();
     let wheels = system.wheels.len();
     let roll = system.roll;
     let layout = Layout { wheels };
     let speed_mps = speed_kmh / 3.6;
-    // Each wheel's delay d_w / V, the phases shared by wheels at the same distance (an axle's).
-    let delays: Vec<f64> = system
-        .wheels
-        .iter()
-        .map(|w| w.behind_front_m / speed_mps)
-        .collect();
-    // A vehicle on axles on an equally spaced grid: each delay's rotation from one point to the
-    // next. The half-car finds every phase from its frequency (its answers are the golden files').
-    let rotation: Option<Vec<Complex64>> = model
-        .step_hz
-        .filter(|_| system.kind == Kind::Axles)
-        .map(|step| {
-            delays
-                .iter()
-                .map(|d| Complex64::from_polar(1.0, -2.0 * PI * step * d))
-                .collect()
-        });
-    let mut area = vec![0.0; layout.len()];
+    let mut phases = Phases::new(model, speed_mps);
     let mut g = vec![0.0; layout.len()];
-    let mut previous: Option<(f64, Vec<f64>)> = None;
-    let (mut first, mut last, mut covered) = (f64::NAN, f64::NAN, 0usize);
-    let mut phase: Vec<Option<Complex64>> = vec![None; wheels];
+    let mut unit = vec![0.0; layout.len()];
+    let mut sum = Trapezoid::new(layout.len());
     let mut inputs: Vec<Option<Complex64>> = vec![None; wheels];
     let mut r = vec![Complex64::ZERO; n];
     let mut in_phase = vec![Complex64::ZERO; n];
@@ -180,7 +346,7 @@ pub fn speed_figures(
     // responses to the lines (one pass over the outputs, no factorisation), rather than a pass
     // per component of the factored matrix. The half-car keeps the components (its answers are
     // the golden files').
-    let by_form = system.kind == Kind::Axles && road.line_y.len() > 1;
+    let by_form = system.kind == Kind::Axles;
     let lines = road.line_y.len();
     let model_su = by_form
         .then(|| road.model_su_factors(&model.freqs))
@@ -198,25 +364,13 @@ pub fn speed_figures(
     for (p, &f_hz) in model.freqs.iter().enumerate() {
         let omega = 2.0 * PI * f_hz;
         let w2 = omega * omega;
-        let carried = rotation.as_ref().filter(|_| p % PHASE_RESTART != 0);
-        for w in 0..wheels {
-            phase[w] = if system.wheels[w].behind_front_m == 0.0 {
-                None
-            } else if w > 0 && delays[w] == delays[w - 1] {
-                phase[w - 1]
-            } else if let (Some(rot), Some(ph)) = (carried, phase[w]) {
-                Some(ph * rot[w])
-            } else {
-                Some(Complex64::from_polar(1.0, -omega * delays[w]))
-            };
-        }
+        let phase = phases.at(p, omega);
         let h = &model.h[p * wheels * n..(p + 1) * wheels * n];
         let tyre = &model.tyre[p * wheels..(p + 1) * wheels];
         // The receptance of every DOF to the wheels driven by `inputs`, into `out`.
         let combine = |inputs: &[Option<Complex64>], out: &mut [Complex64]| {
             sum_into(inputs.iter().copied().zip(h.chunks_exact(n)), out)
         };
-        let single_line = road.line_y.len() == 1;
         let su = model_su.and_then(|(factors, v)| {
             let (f, a) = factors.get(p)?;
             (*f == f_hz).then_some(a * v)
@@ -225,9 +379,9 @@ pub fn speed_figures(
             .as_ref()
             .map(|c| &c[p * distances..(p + 1) * distances]);
         let road_here = road.at(speed_mps, f_hz, &mut comps, !by_form, su, gamma_here);
-        // The in-phase unit input: the inertance, and the one road component of a one-line road.
-        if spectra || single_line {
-            combine(&phase, &mut in_phase);
+        // The in-phase unit input: the inertance.
+        if spectra {
+            combine(phase, &mut in_phase);
         }
         let (iz, ith) = (in_phase[0] * -w2, in_phase[1] * -w2);
         let roll_inertance = (spectra && roll).then(|| {
@@ -254,12 +408,12 @@ pub fn speed_figures(
                     roll_psd: None,
                 });
             }
-            previous = None;
+            sum.gap();
             continue;
         };
         // Each line's receptance: the wheels on it driven with their delays, summed once, so
         // that a component is a combination of lines, not of wheels.
-        if !single_line && mirror.is_none() {
+        if mirror.is_none() {
             for (on_line, out) in road.wheels_of_line.iter().zip(by_line.chunks_exact_mut(n)) {
                 let on_line = on_line.iter().map(|&w| (phase[w], &h[w * n..(w + 1) * n]));
                 sum_into(on_line, out);
@@ -274,7 +428,7 @@ pub fn speed_figures(
                 pairs,
                 s: &comps.s,
                 lines,
-                phase: &phase,
+                phase,
                 tyre,
                 w2,
                 wk2: model.wk2[p],
@@ -288,7 +442,7 @@ pub fn speed_figures(
                 s: &comps.s,
                 real,
                 line_of_wheel: &road.line_of_wheel,
-                phase: &phase,
+                phase,
                 tyre,
                 w2,
                 wk2: model.wk2[p],
@@ -302,55 +456,17 @@ pub fn speed_figures(
             if s == 0.0 {
                 continue;
             }
-            let response: &[Complex64] = if single_line {
-                &in_phase
-            } else {
-                for w in 0..wheels {
-                    let c = comps.coef[k][road.line_of_wheel[w]];
-                    inputs[w] = match (phase[w], c) {
-                        (None, c) => c,
-                        (Some(ph), c) => Some(times(ph, c)),
-                    };
-                }
-                let coef = &comps.coef[k][..by_line.len() / n];
-                sum_into(coef.iter().copied().zip(by_line.chunks_exact(n)), &mut r);
-                &r
-            };
-            let az = response[0] * -w2;
-            let ath = response[1] * -w2;
-            g[Layout::VERTICAL] += az.norm_sqr() * s;
-            g[Layout::PITCH] += ath.norm_sqr() * s;
-            let mut seat_acc = az + ath * seat.x_m;
-            if roll {
-                let aph = response[2] * -w2;
-                g[Layout::ROLL] += aph.norm_sqr() * s;
-                g[Layout::WEIGHTED_ROLL] += model.we2[p] * aph.norm_sqr() * s;
-                if seat.y_m != 0.0 {
-                    seat_acc += aph * seat.y_m;
-                }
-            }
-            g[Layout::WEIGHTED_SEAT] += model.wk2[p] * seat_acc.norm_sqr() * s;
-            g[Layout::WEIGHTED_PITCH] += model.we2[p] * ath.norm_sqr() * s;
-            for (w, wheel) in system.wheels.iter().enumerate() {
-                let u = if single_line { phase[w] } else { inputs[w] };
-                let zu = response[wheel.dof];
-                let relative = match u {
-                    None => 1.0 - zu,
-                    Some(u) => u - zu,
+            for w in 0..wheels {
+                let c = comps.coef[k][road.line_of_wheel[w]];
+                inputs[w] = match (phase[w], c) {
+                    (None, c) => c,
+                    (Some(ph), c) => Some(times(ph, c)),
                 };
-                g[layout.force(w)] += (tyre[w] * relative).norm_sqr() * s;
-                let mut travel = Complex64::ZERO;
-                for (i, &(dof, coef)) in wheel.travel.iter().enumerate() {
-                    travel = if i == 0 {
-                        response[dof] * coef
-                    } else if coef == -1.0 {
-                        travel - response[dof]
-                    } else {
-                        travel + response[dof] * coef
-                    };
-                }
-                g[layout.travel(w)] += travel.norm_sqr() * s;
             }
+            let coef = &comps.coef[k][..by_line.len() / n];
+            sum_into(coef.iter().copied().zip(by_line.chunks_exact(n)), &mut r);
+            unit_factors(model, &layout, seat, p, w2, &r, |w| inputs[w], &mut unit);
+            add_scaled(&mut g, &unit, s, roll);
         }
         if spectra {
             each(&PointResponse {
@@ -363,26 +479,15 @@ pub fn speed_figures(
                 roll_psd: roll.then_some(g[Layout::ROLL]),
             });
         }
-        if let Some((f0, g0)) = &previous {
-            for ((area, g0), g) in area.iter_mut().zip(g0).zip(&g) {
-                *area += 0.5 * (f_hz - f0) * (g0 + g);
-            }
-        }
-        if covered == 0 {
-            first = f_hz;
-        }
-        last = f_hz;
-        covered += 1;
-        match &mut previous {
-            Some((f0, g0)) => {
-                *f0 = f_hz;
-                g0.copy_from_slice(&g);
-            }
-            None => previous = Some((f_hz, g.clone())),
-        }
+        sum.add(f_hz, &g);
     }
+    figures(system, &layout, seat, &sum)
+}
+
+/// The figures of the integrals in `sum`: every RMS `None` with fewer than two covered points.
+fn figures(system: &System, layout: &Layout, seat: Seat, sum: &Trapezoid) -> SpeedFigures {
     let mut out = SpeedFigures {
-        covered_band_hz: (covered > 0).then_some([first, last]),
+        covered_band_hz: (sum.covered > 0).then_some([sum.first, sum.last]),
         vertical_acceleration_rms_m_s2: None,
         pitch_acceleration_rms_rad_s2: None,
         roll_acceleration_rms_rad_s2: None,
@@ -390,10 +495,11 @@ pub fn speed_figures(
         tyre_load: None,
         suspension_travel_rms_m: None,
     };
-    if covered < 2 {
+    if sum.covered < 2 {
         return out;
     }
-    let rms: Vec<f64> = area.iter().map(|a| a.sqrt()).collect();
+    let rms: Vec<f64> = sum.area.iter().map(|a| a.sqrt()).collect();
+    let roll = system.roll;
     out.vertical_acceleration_rms_m_s2 = Some(rms[Layout::VERTICAL]);
     out.pitch_acceleration_rms_rad_s2 = Some(rms[Layout::PITCH]);
     let axles = system.kind == Kind::Axles;

@@ -1,7 +1,9 @@
 //! The speed-independent half of the ride response: the receptances of one vehicle on one
 //! frequency grid.
 
+use super::one_line::SpeedFactors;
 use super::pairs::Mirror;
+use super::Seat;
 use crate::spectral::comfort::{WE, WK};
 use crate::spectral::kept::Kept;
 use crate::spectral::recent::Recent;
@@ -14,10 +16,11 @@ use std::fmt;
 use std::sync::Arc;
 
 /// Grid points times speeds of inertance spectra one model keeps: the 16 listed speeds at most
-/// on the default 400-point grid, one speed on a 6 400-point grid, none on a finer one. With
-/// their JSON text and its gzip and zstd codings, about 280 bytes a point and speed (three
-/// spectra, two series each, a vehicle that rolls): at most about 1.8 MB a model, 14 MB for the
-/// [`KEPT_MODELS`] kept.
+/// on the default 400-point grid, one speed on a 6 400-point grid, none on a finer one, and as
+/// many speeds' (and seats') factors of a one-line road. With the spectra's JSON text and its
+/// gzip and zstd codings, and the factors, about 440 bytes a point and speed (three spectra, two
+/// series each, fourteen factors, a vehicle on two axles that rolls): at most about 2.8 MB a
+/// model, 23 MB for the [`KEPT_MODELS`] kept.
 ///
 /// [`KEPT_MODELS`]: crate::spectral::models::KEPT_MODELS
 pub const KEPT_SPECTRA_POINTS: usize = 6_400;
@@ -32,8 +35,8 @@ pub struct SpeedSpectra {
     pub roll: Option<Kept<Spectrum>>,
 }
 
-/// The spectra of the last speeds asked of one model.
-struct KeptSpectra(Recent<SpeedSpectra>);
+/// The spectra and the one-line factors of the last speeds asked of one model.
+struct KeptSpectra(Recent<SpeedSpectra>, Recent<SpeedFactors>);
 
 impl fmt::Debug for KeptSpectra {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -135,9 +138,10 @@ impl FrequencyModel {
             freqs: Kept::new(freqs.to_vec()),
             h,
             tyre,
-            spectra: Arc::new(KeptSpectra(Recent::new(
-                KEPT_SPECTRA_POINTS / freqs.len().max(1),
-            ))),
+            spectra: {
+                let speeds = KEPT_SPECTRA_POINTS / freqs.len().max(1);
+                Arc::new(KeptSpectra(Recent::new(speeds), Recent::new(speeds)))
+            },
         }
     }
 
@@ -173,10 +177,36 @@ impl FrequencyModel {
             .get_or_make(|s| s.speed_bits == speed_bits, new)
     }
 
-    /// How many speeds' spectra the model keeps.
+    /// The factors of a road of one line at `speed_kmh` with the seat at `seat`
+    /// ([`super::one_line`]): the ones this model made before for the same bits, or `make`'s,
+    /// kept as the spectra are. `make` must give this model's factors for them.
+    pub(crate) fn factors_at(
+        &self,
+        speed_kmh: f64,
+        seat: Seat,
+        make: impl FnOnce() -> SpeedFactors,
+    ) -> Arc<SpeedFactors> {
+        let key = (
+            speed_kmh.to_bits(),
+            [seat.x_m.to_bits(), seat.y_m.to_bits()],
+        );
+        if self.spectra.1.capacity() == 0 {
+            return Arc::new(make());
+        }
+        self.spectra
+            .1
+            .get_or_make(|f| (f.speed_bits, f.seat_bits) == key, make)
+    }
+
+    /// How many speeds' spectra the model keeps, and how many speeds' (and seats') factors.
     #[cfg(test)]
     pub(crate) fn kept_speeds(&self) -> usize {
         self.spectra.0.kept().len()
+    }
+
+    #[cfg(test)]
+    pub(crate) fn kept_factors(&self) -> usize {
+        self.spectra.1.kept().len()
     }
 
     /// The system the model solves.
