@@ -14,7 +14,9 @@
 //! quadratic form sum_lm b_l b_m^* S_lm (one pass over the outputs, S not factored), on an
 //! isotropic model road split into the halves of its mirror pairs of lines (`pairs`), and on an
 //! equally spaced grid carries each delay's phase from point to point by one rotation; the
-//! half-car keeps the components and their bits. Every RMS is the sqrt of the
+//! half-car keeps the components and their bits. On a road of one line (one component, of
+//! weight S_u) each output's PSD is the vehicle's own factor times S_u, the factors found once a
+//! speed (`one_line`). Every RMS is the sqrt of the
 //! trapezoid integral over the covered grid points (the whole grid on a model road, the measured
 //! PSD's resolved bins times V on a profile: never extrapolated).
 
