@@ -12,6 +12,14 @@ pub(crate) struct Recent<T> {
     values: Mutex<Vec<Arc<T>>>,
 }
 
+impl<T> std::fmt::Debug for Recent<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recent")
+            .field("capacity", &self.capacity)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<T> Recent<T> {
     pub(crate) const fn new(capacity: usize) -> Self {
         Self {
@@ -20,14 +28,9 @@ impl<T> Recent<T> {
         }
     }
 
-    /// The most values kept.
-    pub(crate) fn capacity(&self) -> usize {
-        self.capacity
-    }
-
     /// A kept value that `is` accepts, or `make`'s (then kept in place of the least recently
-    /// used). `make` runs outside the lock, so other requests need not wait for it; a value it
-    /// refuses is not kept.
+    /// used; with a capacity of 0, never kept). `make` runs outside the lock, so other requests
+    /// need not wait for it; a value it refuses is not kept.
     ///
     /// # Errors
     /// `make`'s.
@@ -36,6 +39,9 @@ impl<T> Recent<T> {
         is: impl Fn(&T) -> bool,
         make: impl FnOnce() -> Result<T, E>,
     ) -> Result<Arc<T>, E> {
+        if self.capacity == 0 {
+            return make().map(Arc::new);
+        }
         // A panic elsewhere while the lock was held leaves whole `Arc`s behind: still good.
         let values = || self.values.lock().unwrap_or_else(PoisonError::into_inner);
         {

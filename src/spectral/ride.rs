@@ -21,10 +21,10 @@
 //! PSD's resolved bins times V on a profile: never extrapolated).
 
 use super::comfort::ComfortFigures;
-use super::roadholding::{AxleLoad, SuspensionTravel, TyreLoad};
-use super::vehicle::{Kind, System, Track};
+use super::roadholding::{SuspensionTravel, TyreLoad};
+use super::vehicle::Kind;
+use integrals::{figures, Trapezoid};
 use lines::Lines;
-use model::PHASE_RESTART;
 pub use model::{FrequencyModel, SpeedSpectra, KEPT_SPECTRA_POINTS};
 use num_complex::Complex64;
 pub use one_line::SpeedFactors;
@@ -33,12 +33,15 @@ use pairs::Pairs;
 pub use road::RoadInput;
 use road::{Components, InputKind};
 use std::f64::consts::PI;
+use unit::{add_scaled, roll_inertance, unit_factors, Phases};
 
+mod integrals;
 mod lines;
 mod model;
 mod one_line;
 mod pairs;
 mod road;
+mod unit;
 
 /// Most lines (distinct wheel paths or lateral positions) a road can drive.
 pub const MAX_LINES: usize = 10;
@@ -59,6 +62,30 @@ pub struct PointResponse {
     pub vertical_psd: Option<f64>,
     pub pitch_psd: Option<f64>,
     pub roll_psd: Option<f64>,
+}
+
+impl PointResponse {
+    /// The inertances at a point, and the road's S_u there with the PSDs among the integrands
+    /// `g` where the road covers it (`None` otherwise).
+    fn new(
+        (vertical_inertance, pitch_inertance, roll_inertance): (
+            Complex64,
+            Complex64,
+            Option<Complex64>,
+        ),
+        covered: Option<(f64, &[f64])>,
+        rolls: bool,
+    ) -> Self {
+        Self {
+            vertical_inertance,
+            pitch_inertance,
+            roll_inertance,
+            road_input: covered.map(|(su, _)| su),
+            vertical_psd: covered.map(|(_, g)| g[Layout::VERTICAL]),
+            pitch_psd: covered.map(|(_, g)| g[Layout::PITCH]),
+            roll_psd: covered.filter(|_| rolls).map(|(_, g)| g[Layout::ROLL]),
+        }
+    }
 }
 
 /// The figures of one speed; every RMS `None` without a road or with fewer than two covered points.
@@ -134,173 +161,6 @@ impl Layout {
 pub struct Seat {
     pub x_m: f64,
     pub y_m: f64,
-}
-
-/// Each wheel's phase e^(-i omega d_w / V) at the points of a grid, in order.
-struct Phases<'m> {
-    model: &'m FrequencyModel,
-    /// Each wheel's delay d_w / V.
-    delays: Vec<f64>,
-    /// A vehicle on axles on an equally spaced grid: each delay's rotation from one point to the
-    /// next. The half-car finds every phase from its frequency (its answers are the golden files').
-    rotation: Option<Vec<Complex64>>,
-    /// `None`: exactly 1 (a wheel at the front axle).
-    phase: Vec<Option<Complex64>>,
-}
-
-impl<'m> Phases<'m> {
-    fn new(model: &'m FrequencyModel, speed_mps: f64) -> Self {
-        let system = &model.system;
-        let delays: Vec<f64> = system
-            .wheels
-            .iter()
-            .map(|w| w.behind_front_m / speed_mps)
-            .collect();
-        let rotation = model
-            .step_hz
-            .filter(|_| system.kind == Kind::Axles)
-            .map(|step| {
-                delays
-                    .iter()
-                    .map(|d| Complex64::from_polar(1.0, -2.0 * PI * step * d))
-                    .collect()
-            });
-        Self {
-            model,
-            delays,
-            rotation,
-            phase: vec![None; system.wheels.len()],
-        }
-    }
-
-    /// The phases at point `p` (angular frequency `omega`), the points taken in order; the
-    /// phases shared by wheels at the same distance (an axle's).
-    fn at(&mut self, p: usize, omega: f64) -> &[Option<Complex64>] {
-        let wheels = &self.model.system.wheels;
-        let carried = self.rotation.as_ref().filter(|_| p % PHASE_RESTART != 0);
-        let (phase, delays) = (&mut self.phase, &self.delays);
-        for w in 0..wheels.len() {
-            phase[w] = if wheels[w].behind_front_m == 0.0 {
-                None
-            } else if w > 0 && delays[w] == delays[w - 1] {
-                phase[w - 1]
-            } else if let (Some(rot), Some(ph)) = (carried, phase[w]) {
-                Some(ph * rot[w])
-            } else {
-                Some(Complex64::from_polar(1.0, -omega * delays[w]))
-            };
-        }
-        &self.phase
-    }
-}
-
-/// The integrands of one road component of weight 1 at point `p` (in `layout`'s places): the
-/// body's, the weighted seat's and pitch's, each tyre force's and each travel's squared
-/// magnitude for the DOFs' receptance `response`, each wheel driven by `u(w)` (`None`: exactly
-/// 1). The PSDs of a component of weight s are these times s, each product as the sum takes it.
-#[allow(clippy::too_many_arguments)]
-fn unit_factors(
-    model: &FrequencyModel,
-    layout: &Layout,
-    seat: Seat,
-    p: usize,
-    w2: f64,
-    response: &[Complex64],
-    u: impl Fn(usize) -> Option<Complex64>,
-    out: &mut [f64],
-) {
-    let system = &model.system;
-    let tyre = &model.tyre[p * layout.wheels..(p + 1) * layout.wheels];
-    let az = response[0] * -w2;
-    let ath = response[1] * -w2;
-    out[Layout::VERTICAL] = az.norm_sqr();
-    out[Layout::PITCH] = ath.norm_sqr();
-    let mut seat_acc = az + ath * seat.x_m;
-    if system.roll {
-        let aph = response[2] * -w2;
-        out[Layout::ROLL] = aph.norm_sqr();
-        out[Layout::WEIGHTED_ROLL] = model.we2[p] * aph.norm_sqr();
-        if seat.y_m != 0.0 {
-            seat_acc += aph * seat.y_m;
-        }
-    }
-    out[Layout::WEIGHTED_SEAT] = model.wk2[p] * seat_acc.norm_sqr();
-    out[Layout::WEIGHTED_PITCH] = model.we2[p] * ath.norm_sqr();
-    for (w, wheel) in system.wheels.iter().enumerate() {
-        let zu = response[wheel.dof];
-        let relative = match u(w) {
-            None => 1.0 - zu,
-            Some(u) => u - zu,
-        };
-        out[layout.force(w)] = (tyre[w] * relative).norm_sqr();
-        let mut travel = Complex64::ZERO;
-        for (i, &(dof, coef)) in wheel.travel.iter().enumerate() {
-            travel = if i == 0 {
-                response[dof] * coef
-            } else if coef == -1.0 {
-                travel - response[dof]
-            } else {
-                travel + response[dof] * coef
-            };
-        }
-        out[layout.travel(w)] = travel.norm_sqr();
-    }
-}
-
-/// `g += unit * s` for each integrand (the roll's only where the model rolls).
-fn add_scaled(g: &mut [f64], unit: &[f64], s: f64, roll: bool) {
-    for (k, (g, &c)) in g.iter_mut().zip(unit).enumerate() {
-        if roll || (k != Layout::ROLL && k != Layout::WEIGHTED_ROLL) {
-            *g += c * s;
-        }
-    }
-}
-
-/// The trapezoid integrals over the covered points, in order.
-struct Trapezoid {
-    area: Vec<f64>,
-    previous: Option<(f64, Vec<f64>)>,
-    first: f64,
-    last: f64,
-    covered: usize,
-}
-
-impl Trapezoid {
-    fn new(integrands: usize) -> Self {
-        Self {
-            area: vec![0.0; integrands],
-            previous: None,
-            first: f64::NAN,
-            last: f64::NAN,
-            covered: 0,
-        }
-    }
-
-    /// A point the road does not cover: the next covered one starts a new piece.
-    fn gap(&mut self) {
-        self.previous = None;
-    }
-
-    /// A covered point at `f_hz` with integrands `g`.
-    fn add(&mut self, f_hz: f64, g: &[f64]) {
-        if let Some((f0, g0)) = &self.previous {
-            for ((area, g0), g) in self.area.iter_mut().zip(g0).zip(g) {
-                *area += 0.5 * (f_hz - f0) * (g0 + g);
-            }
-        }
-        if self.covered == 0 {
-            self.first = f_hz;
-        }
-        self.last = f_hz;
-        self.covered += 1;
-        match &mut self.previous {
-            Some((f0, g0)) => {
-                *f0 = f_hz;
-                g0.copy_from_slice(g);
-            }
-            None => self.previous = Some((f_hz, g.to_vec())),
-        }
-    }
 }
 
 /// The figures at `speed_kmh` with the seat at `seat`, calling `each` with the response at every
@@ -385,30 +245,14 @@ pub fn speed_figures(
         if spectra {
             combine(phase, &mut in_phase);
         }
-        let (iz, ith) = (in_phase[0] * -w2, in_phase[1] * -w2);
-        let roll_inertance = (spectra && roll).then(|| {
-            for (w, u) in inputs.iter_mut().enumerate() {
-                let sign = if system.wheels[w].track == Track::Right {
-                    -1.0
-                } else {
-                    1.0
-                };
-                *u = Some(phase[w].unwrap_or(Complex64::ONE) * sign);
-            }
-            combine(&inputs, &mut r);
-            r[2] * -w2
-        });
+        let inertance = (
+            in_phase[0] * -w2,
+            in_phase[1] * -w2,
+            (spectra && roll).then(|| roll_inertance(model, p, w2, phase, &mut inputs, &mut r)),
+        );
         let Some(su) = road_here else {
             if spectra {
-                each(&PointResponse {
-                    vertical_inertance: iz,
-                    pitch_inertance: ith,
-                    roll_inertance,
-                    road_input: None,
-                    vertical_psd: None,
-                    pitch_psd: None,
-                    roll_psd: None,
-                });
+                each(&PointResponse::new(inertance, None, roll));
             }
             sum.gap();
             continue;
@@ -471,78 +315,9 @@ pub fn speed_figures(
             add_scaled(&mut g, &unit, s, roll);
         }
         if spectra {
-            each(&PointResponse {
-                vertical_inertance: iz,
-                pitch_inertance: ith,
-                roll_inertance,
-                road_input: Some(su),
-                vertical_psd: Some(g[Layout::VERTICAL]),
-                pitch_psd: Some(g[Layout::PITCH]),
-                roll_psd: roll.then_some(g[Layout::ROLL]),
-            });
+            each(&PointResponse::new(inertance, Some((su, &g)), roll));
         }
         sum.add(f_hz, &g);
     }
     figures(system, &layout, seat, &sum)
-}
-
-/// The figures of the integrals in `sum`: every RMS `None` with fewer than two covered points.
-fn figures(system: &System, layout: &Layout, seat: Seat, sum: &Trapezoid) -> SpeedFigures {
-    let mut out = SpeedFigures {
-        covered_band_hz: (sum.covered > 0).then_some([sum.first, sum.last]),
-        vertical_acceleration_rms_m_s2: None,
-        pitch_acceleration_rms_rad_s2: None,
-        roll_acceleration_rms_rad_s2: None,
-        comfort: None,
-        tyre_load: None,
-        suspension_travel_rms_m: None,
-    };
-    if sum.covered < 2 {
-        return out;
-    }
-    let rms: Vec<f64> = sum.area.iter().map(|a| a.sqrt()).collect();
-    let roll = system.roll;
-    out.vertical_acceleration_rms_m_s2 = Some(rms[Layout::VERTICAL]);
-    out.pitch_acceleration_rms_rad_s2 = Some(rms[Layout::PITCH]);
-    let axles = system.kind == Kind::Axles;
-    if roll {
-        out.roll_acceleration_rms_rad_s2 = Some(rms[Layout::ROLL]);
-    }
-    out.comfort = Some(if roll {
-        ComfortFigures::with_roll(
-            seat,
-            rms[Layout::WEIGHTED_SEAT],
-            rms[Layout::WEIGHTED_PITCH],
-            rms[Layout::WEIGHTED_ROLL],
-        )
-    } else {
-        ComfortFigures::new(
-            seat.x_m,
-            rms[Layout::WEIGHTED_SEAT],
-            rms[Layout::WEIGHTED_PITCH],
-        )
-    });
-    out.tyre_load = Some(TyreLoad(
-        system
-            .wheels
-            .iter()
-            .enumerate()
-            .map(|(w, wheel)| {
-                let load = AxleLoad::new(rms[layout.force(w)], wheel.static_load_n);
-                (
-                    wheel.name.clone(),
-                    if axles { load.with_road_stress() } else { load },
-                )
-            })
-            .collect(),
-    ));
-    out.suspension_travel_rms_m = Some(SuspensionTravel(
-        system
-            .wheels
-            .iter()
-            .enumerate()
-            .map(|(w, wheel)| (wheel.name.clone(), rms[layout.travel(w)]))
-            .collect(),
-    ));
-    out
 }

@@ -12,7 +12,6 @@ use crate::spectral::vehicle::System;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
-use std::fmt;
 use std::sync::Arc;
 
 /// Grid points times speeds of inertance spectra one model keeps: the 16 listed speeds at most
@@ -36,12 +35,10 @@ pub struct SpeedSpectra {
 }
 
 /// The spectra and the one-line factors of the last speeds asked of one model.
-struct KeptSpectra(Recent<SpeedSpectra>, Recent<SpeedFactors>);
-
-impl fmt::Debug for KeptSpectra {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("KeptSpectra")
-    }
+#[derive(Debug)]
+struct PerSpeed {
+    spectra: Recent<SpeedSpectra>,
+    factors: Recent<SpeedFactors>,
 }
 
 /// The speed-independent half of the ride response of one vehicle on one frequency grid.
@@ -64,9 +61,9 @@ pub struct FrequencyModel {
     /// The step (Hz) of a grid equally spaced to rounding (every point within
     /// [`LINEAR_GRID_ULPS`] ulps of the highest frequency of f_0 + p step).
     pub(super) step_hz: Option<f64>,
-    /// At most [`KEPT_SPECTRA_POINTS`] / points speeds' spectra (shared by the model's clones,
-    /// which have its bits).
-    spectra: Arc<KeptSpectra>,
+    /// At most [`KEPT_SPECTRA_POINTS`] / points speeds' spectra and factors (shared by the
+    /// model's clones, which have its bits).
+    per_speed: Arc<PerSpeed>,
 }
 
 /// How far (in ulps of the highest frequency) a point may sit from f_0 + p step for the grid to
@@ -138,9 +135,12 @@ impl FrequencyModel {
             freqs: Kept::new(freqs.to_vec()),
             h,
             tyre,
-            spectra: {
+            per_speed: {
                 let speeds = KEPT_SPECTRA_POINTS / freqs.len().max(1);
-                Arc::new(KeptSpectra(Recent::new(speeds), Recent::new(speeds)))
+                Arc::new(PerSpeed {
+                    spectra: Recent::new(speeds),
+                    factors: Recent::new(speeds),
+                })
             },
         }
     }
@@ -169,11 +169,8 @@ impl FrequencyModel {
                 roll: roll.map(Kept::new),
             }
         };
-        if self.spectra.0.capacity() == 0 {
-            return Arc::new(new());
-        }
-        self.spectra
-            .0
+        self.per_speed
+            .spectra
             .get_or_make(|s| s.speed_bits == speed_bits, new)
     }
 
@@ -190,23 +187,20 @@ impl FrequencyModel {
             speed_kmh.to_bits(),
             [seat.x_m.to_bits(), seat.y_m.to_bits()],
         );
-        if self.spectra.1.capacity() == 0 {
-            return Arc::new(make());
-        }
-        self.spectra
-            .1
+        self.per_speed
+            .factors
             .get_or_make(|f| (f.speed_bits, f.seat_bits) == key, make)
     }
 
     /// How many speeds' spectra the model keeps, and how many speeds' (and seats') factors.
     #[cfg(test)]
     pub(crate) fn kept_speeds(&self) -> usize {
-        self.spectra.0.kept().len()
+        self.per_speed.spectra.kept().len()
     }
 
     #[cfg(test)]
     pub(crate) fn kept_factors(&self) -> usize {
-        self.spectra.1.kept().len()
+        self.per_speed.factors.kept().len()
     }
 
     /// The system the model solves.

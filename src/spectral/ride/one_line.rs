@@ -5,22 +5,19 @@
 //! S_u and one product an integrand: the same bits as forming each product at the point, since
 //! each integrand is `0 + factor * S_u` either way.
 
-use super::{
-    add_scaled, figures, sum_into, unit_factors, FrequencyModel, Layout, Phases, PointResponse,
-    RoadInput, Seat, SpeedFigures, Trapezoid,
-};
-use crate::spectral::vehicle::Track;
+use super::integrals::{figures, Trapezoid};
+use super::unit::{add_scaled, roll_inertance, unit_factors, Phases};
+use super::{sum_into, FrequencyModel, Layout, PointResponse, RoadInput, Seat, SpeedFigures};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
 /// A vehicle's factors at one speed and seat on a road of one line, point by point: the
-/// integrands of a unit road input ([`unit_factors`], `width` a point) and the inertances the
-/// spectra take.
+/// integrands of a unit road input ([`unit_factors`], [`Layout::len`] a point) and the
+/// inertances the spectra take.
 #[derive(Debug)]
 pub struct SpeedFactors {
     pub(super) speed_bits: u64,
     pub(super) seat_bits: [u64; 2],
-    width: usize,
     factors: Vec<f64>,
     /// (heave, pitch, roll where the model rolls) inertance per point.
     inertance: Vec<(Complex64, Complex64, Option<Complex64>)>,
@@ -52,25 +49,15 @@ pub(crate) fn vehicle_factors(model: &FrequencyModel, speed_kmh: f64, seat: Seat
         let phase = phases.at(p, omega);
         let h = &model.h[p * wheels * n..(p + 1) * wheels * n];
         sum_into(phase.iter().copied().zip(h.chunks_exact(n)), &mut in_phase);
-        let roll = system.roll.then(|| {
-            for (w, u) in inputs.iter_mut().enumerate() {
-                let sign = if system.wheels[w].track == Track::Right {
-                    -1.0
-                } else {
-                    1.0
-                };
-                *u = Some(phase[w].unwrap_or(Complex64::ONE) * sign);
-            }
-            sum_into(inputs.iter().copied().zip(h.chunks_exact(n)), &mut anti);
-            anti[2] * -w2
-        });
+        let roll = system
+            .roll
+            .then(|| roll_inertance(model, p, w2, phase, &mut inputs, &mut anti));
         inertance.push((in_phase[0] * -w2, in_phase[1] * -w2, roll));
         unit_factors(model, &layout, seat, p, w2, &in_phase, |w| phase[w], unit);
     }
     SpeedFactors {
         speed_bits: speed_kmh.to_bits(),
         seat_bits: [seat.x_m.to_bits(), seat.y_m.to_bits()],
-        width,
         factors,
         inertance,
     }
@@ -99,21 +86,13 @@ pub(super) fn one_line(
     for (p, (&f_hz, unit)) in model
         .freqs
         .iter()
-        .zip(factors.factors.chunks_exact(factors.width))
+        .zip(factors.factors.chunks_exact(layout.len()))
         .enumerate()
     {
-        let (iz, ith, roll_inertance) = factors.inertance[p];
+        let inertance = factors.inertance[p];
         let Some(su) = road.at(speed_mps, f_hz, &mut comps, true, None, None) else {
             if spectra {
-                each(&PointResponse {
-                    vertical_inertance: iz,
-                    pitch_inertance: ith,
-                    roll_inertance,
-                    road_input: None,
-                    vertical_psd: None,
-                    pitch_psd: None,
-                    roll_psd: None,
-                });
+                each(&PointResponse::new(inertance, None, roll));
             }
             sum.gap();
             continue;
@@ -125,15 +104,7 @@ pub(super) fn one_line(
             add_scaled(&mut g, unit, s, roll);
         }
         if spectra {
-            each(&PointResponse {
-                vertical_inertance: iz,
-                pitch_inertance: ith,
-                roll_inertance,
-                road_input: Some(su),
-                vertical_psd: Some(g[Layout::VERTICAL]),
-                pitch_psd: Some(g[Layout::PITCH]),
-                roll_psd: roll.then_some(g[Layout::ROLL]),
-            });
+            each(&PointResponse::new(inertance, Some((su, &g)), roll));
         }
         sum.add(f_hz, &g);
     }
