@@ -79,6 +79,131 @@ pub(crate) fn plain_decimal<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(f6
     Some((v.copysign(SIGNS[usize::from(negative)]), end))
 }
 
+/// The two plain decimals that are exactly `s[p0..q0]` and `s[p1..q1]`, with [`plain_decimal`]'s
+/// values, when each holds one to eight bytes after its sign and both ends are at least 8; `None`
+/// for the caller to read them one at a time (which then decides whether they are numbers). For
+/// fields whose ends are known before their numbers are read, as the strict reading of a
+/// two-column line knows them.
+///
+/// Both fields at once in one 16-byte vector (SSE2, on every x86-64), with no search for their
+/// ends and no test that depends on the other field:
+/// - each half is the eight bytes that end at its field's end, so the field's last digit is the
+///   half's top byte: the bytes before the field, masked to zero, are leading zeros of an
+///   eight-digit number, with no shift to align them;
+/// - a byte is a digit when its value less `b'0'`, unsigned, is at most 9 (`max(t, 9) == 9`,
+///   exact in every byte, where [`not_digits`]'s sum may carry);
+/// - the separator's byte is dropped by moving the bytes below it up one;
+/// - the digits are combined by three multiply-adds of adjacent lanes (pairs, fours, eights,
+///   each below 2^31), and the two mantissas converted to doubles at once;
+/// - the quotients are [`plain_decimal`]'s, one correctly rounded division of the same exact
+///   operands; the sign is set by an OR of the sign bit into a quotient that is never negative,
+///   the same bits as `copysign`.
+///
+/// Elsewhere than x86-64, always `None`.
+#[inline(always)]
+pub(crate) fn two_plain_decimals<const DEC: u8>(
+    s: &[u8],
+    (p0, q0): (usize, usize),
+    (p1, q1): (usize, usize),
+) -> Option<(f64, f64)> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        two_decimals_sse2::<DEC>(s, (p0, q0), (p1, q1))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (s, p0, q0, p1, q1);
+        None
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn two_decimals_sse2<const DEC: u8>(
+    s: &[u8],
+    (p0, q0): (usize, usize),
+    (p1, q1): (usize, usize),
+) -> Option<(f64, f64)> {
+    // `safe_arch`'s safe names for the SSE2 intrinsics (the crate under `wide`).
+    use safe_arch::*;
+    let (c0, c1) = (*s.get(p0)?, *s.get(p1)?);
+    let (negative0, negative1) = (c0 == b'-', c1 == b'-');
+    // Bytes of digits and separator after the sign: 1 to 8 each.
+    let n0 = q0.wrapping_sub(p0 + usize::from(negative0 | (c0 == b'+')));
+    let n1 = q1.wrapping_sub(p1 + usize::from(negative1 | (c1 == b'+')));
+    if (n0.wrapping_sub(1) | n1.wrapping_sub(1)) >= 8 || q0 < 8 || q1 < 8 {
+        return None;
+    }
+    let word = |end: usize| {
+        s.get(end - 8..end)
+            .map(|w| u64::from_le_bytes(w.try_into().unwrap()) as i64)
+    };
+    let (w0, w1) = (word(q0)?, word(q1)?);
+    // The top n bytes of each half: the field's.
+    let top = |n: usize| (u64::MAX << (64 - 8 * n)) as i64;
+    let field = set_i64_m128i(top(n1), top(n0));
+    let t = bitxor_m128i(set_i64_m128i(w1, w0), set_splat_i8_m128i(b'0' as i8));
+    let nines = set_splat_i8_m128i(9);
+    let digit = cmp_eq_mask_i8_m128i(max_u8_m128i(t, nines), nines);
+    let separator = cmp_eq_mask_i8_m128i(t, set_splat_i8_m128i((DEC ^ b'0') as i8));
+    // The separators in the fields, and the bytes at or above the first (a prefix OR toward the
+    // top of each half).
+    let seps = bitand_m128i(separator, field);
+    let mut up = bitor_m128i(seps, shl_imm_u64_m128i::<8>(seps));
+    up = bitor_m128i(up, shl_imm_u64_m128i::<16>(up));
+    up = bitor_m128i(up, shl_imm_u64_m128i::<32>(up));
+    // Every byte of both fields a digit or the separator, the separator at most once (none
+    // above another), and a digit in each.
+    let stray = bitandnot_m128i(bitor_m128i(digit, separator), field);
+    let twice = bitand_m128i(seps, shl_imm_u64_m128i::<8>(up));
+    let digits_in = move_mask_i8_m128i(bitand_m128i(digit, field)) as u32;
+    if move_mask_i8_m128i(bitor_m128i(stray, twice)) != 0
+        || digits_in & 0xFF == 0
+        || digits_in < 0x100
+    {
+        return None;
+    }
+    // The bytes below the separator, none in a half without one (whose top byte of `up` is
+    // clear): they move up one byte over it.
+    let with = shr_imm_i32_m128i::<31>(shuffle_ai_f32_all_m128i::<0b11_11_01_01>(up));
+    let below = bitandnot_m128i(up, with);
+    let digits = bitand_m128i(t, field);
+    let joined = bitor_m128i(
+        shl_imm_u64_m128i::<8>(bitand_m128i(digits, below)),
+        bitandnot_m128i(bitor_m128i(below, separator), digits),
+    );
+    // The digits after the separator: 7 less its byte's index, 0 without one.
+    let at = move_mask_i8_m128i(seps) as u32;
+    let fraction = |m: u32| 7 - (m | 0x80).trailing_zeros() as usize;
+    let (m0, m1) = (at & 0xFF, at >> 8);
+    // The first byte is the most significant digit: pairs 10 a + b, fours 100 p + q, eights
+    // 10^4 f + g (the multiply-add of adjacent 16-bit lanes; the packs narrow to 16 bits).
+    let zero = zeroed_m128i();
+    let tens = set_i16_m128i(1, 10, 1, 10, 1, 10, 1, 10);
+    let pairs = pack_i32_to_i16_m128i(
+        mul_i16_horizontal_add_m128i(unpack_low_i8_m128i(joined, zero), tens),
+        mul_i16_horizontal_add_m128i(unpack_high_i8_m128i(joined, zero), tens),
+    );
+    let hundreds = set_i16_m128i(1, 100, 1, 100, 1, 100, 1, 100);
+    let fours = mul_i16_horizontal_add_m128i(pairs, hundreds);
+    let eights = mul_i16_horizontal_add_m128i(
+        pack_i32_to_i16_m128i(fours, fours),
+        set_i16_m128i(1, 10_000, 1, 10_000, 1, 10_000, 1, 10_000),
+    );
+    let mantissas = convert_to_m128d_from_lower2_i32_m128i(eights);
+    let powers = set_m128d(POW10[fraction(m1)], POW10[fraction(m0)]);
+    let signs = set_m128d(
+        SIGN_BITS[usize::from(negative1)],
+        SIGN_BITS[usize::from(negative0)],
+    );
+    let [v0, v1] = bitor_m128d(div_m128d(mantissas, powers), signs).to_array();
+    Some((v0, v1))
+}
+
+/// The sign bit a plain decimal's quotient takes, `+` or `-`.
+#[cfg(target_arch = "x86_64")]
+const SIGN_BITS: [f64; 2] = [0.0, -0.0];
+
 /// The sign a plain decimal's value takes, `+` or `-`.
 const SIGNS: [f64; 2] = [1.0, -1.0];
 

@@ -136,3 +136,102 @@ fn decimal_comma_cells_read_as_their_point_spelling_and_refuse_points() {
     assert_eq!(read_cell(b"NaN", true), Cell::Missing);
     assert_eq!(read_cell(b"inf", false), Cell::Number(f64::INFINITY));
 }
+
+/// Both numbers of a two-field reading ([`two_plain_decimals`]) against [`plain_decimal`] on each
+/// field alone, bit for bit: it must read every pair whose fields are plain decimals of at most
+/// eight bytes after the sign (the bench's lines), and either read a pair as `plain_decimal`
+/// reads both fields whole or leave it. The fields run over every spelling of up to five bytes
+/// of 13 symbols (digits, both separators, signs, an exponent, a blank, `\r`, and bytes beside
+/// the digits: `/`, `:` and 0xFA, whose sum with 6 carries), each beside a pair of a million
+/// random ones of up to eleven bytes, after bytes of any value (the load takes some of them).
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn two_fields_read_at_once_as_each_alone() {
+    const SYMBOLS: &[u8] = b"0597.,-+e \r/:\xFA";
+    fn spelling(mut k: usize, len: usize) -> Vec<u8> {
+        (0..len)
+            .map(|_| {
+                let b = SYMBOLS[k % SYMBOLS.len()];
+                k /= SYMBOLS.len();
+                b
+            })
+            .collect()
+    }
+    fn check<const DEC: u8>(lead: &[u8], a: &[u8], b: &[u8], counts: &mut [usize; 2]) {
+        let delimiter = if DEC == b',' { b';' } else { b',' };
+        let mut s = lead.to_vec();
+        let p0 = s.len();
+        s.extend_from_slice(a);
+        let q0 = s.len();
+        s.push(delimiter);
+        let p1 = s.len();
+        s.extend_from_slice(b);
+        let q1 = s.len();
+        s.push(b'\n');
+        let whole = |p: usize, q: usize| match plain_decimal::<DEC>(&s, p) {
+            Some((v, end)) if end == q => Some(v),
+            _ => None,
+        };
+        let short = |f: &[u8]| f.len() - usize::from(matches!(f.first(), Some(b'-' | b'+'))) <= 8;
+        let want = whole(p0, q0).zip(whole(p1, q1));
+        match (two_plain_decimals::<DEC>(&s, (p0, q0), (p1, q1)), want) {
+            (Some((x, y)), Some((v, w))) => {
+                assert_eq!(
+                    (x.to_bits(), y.to_bits()),
+                    (v.to_bits(), w.to_bits()),
+                    "{s:?}"
+                );
+                counts[0] += 1;
+            }
+            (None, Some(_)) if !(short(a) && short(b)) => {}
+            (None, None) => counts[1] += 1,
+            (got, want) => panic!(
+                "{:?}: {got:?}, each alone {want:?}",
+                String::from_utf8_lossy(&s)
+            ),
+        }
+    }
+    let mut rng = crate::spectral::synthetic::SplitMix64::new(2);
+    let mut lead = [0u8; 9];
+    let mut counts = [0usize; 2];
+    let fixed: [&[u8]; 4] = [b"-0.001946", b"1999.9", b"5", b"+12345678"];
+    for len in 0..=5 {
+        for k in 0..SYMBOLS.len().pow(len as u32) {
+            let field = spelling(k, len);
+            lead.iter_mut().for_each(|b| *b = rng.next_u64() as u8);
+            let other = fixed[k % fixed.len()];
+            check::<b'.'>(&lead, &field, other, &mut counts);
+            check::<b'.'>(&lead, other, &field, &mut counts);
+            let comma: Vec<u8> = other
+                .iter()
+                .map(|&b| if b == b'.' { b',' } else { b })
+                .collect();
+            check::<b','>(&lead, &field, &comma, &mut counts);
+        }
+    }
+    let random = |rng: &mut crate::spectral::synthetic::SplitMix64| -> Vec<u8> {
+        let len = (rng.next_u64() % 12) as usize;
+        let mut f: Vec<u8> = (0..len)
+            .map(|_| match rng.next_u64() % 16 {
+                0 => b'.',
+                1 => SYMBOLS[(rng.next_u64() % SYMBOLS.len() as u64) as usize],
+                _ => b'0' + (rng.next_u64() % 10) as u8,
+            })
+            .collect();
+        if rng.next_u64() % 3 == 0 {
+            f.insert(0, b'-');
+        }
+        f
+    };
+    for _ in 0..1_000_000 {
+        lead.iter_mut().for_each(|b| *b = rng.next_u64() as u8);
+        let (a, b) = (random(&mut rng), random(&mut rng));
+        check::<b'.'>(
+            &lead[..8 + (rng.next_u64() % 2) as usize],
+            &a,
+            &b,
+            &mut counts,
+        );
+    }
+    assert!(counts[0] > 250_000 && counts[1] > 1_000_000, "{counts:?}");
+}

@@ -27,7 +27,7 @@
 
 use super::{DecimalState, TextReader};
 use crate::formats::fields::Delimiter;
-use crate::formats::number::plain_decimal;
+use crate::formats::number::{plain_decimal, two_plain_decimals};
 use crate::formats::MAX_LINE_BYTES;
 use structural::Structurals;
 
@@ -123,15 +123,9 @@ impl TextReader {
         let mut rows = self.table.columns[0].len();
         let mut p = start;
         loop {
-            let batch = &mut self.plain.batch[..];
-            let mut n = 0;
-            while n < BATCH && rows + n < self.max_rows {
-                let Some(end) = reader.line(chunk, p, batch, n) else {
-                    break;
-                };
-                p = end;
-                n += 1;
-            }
+            let limit = BATCH.min(self.max_rows.saturating_sub(rows));
+            let n;
+            (n, p) = fill(&mut reader, chunk, p, &mut self.plain.batch, limit);
             self.make_room(n, self.fed + p);
             for (column, rows) in self.table.columns.iter_mut().zip(self.plain.batch.iter()) {
                 column.extend_from_slice(&rows[..n]);
@@ -150,6 +144,29 @@ impl TextReader {
             }
         }
     }
+}
+
+/// Up to `limit` (at most [`BATCH`]) lines `reader` reads from `start` into `batch`: how many, and
+/// where the first not read starts. Out of line, so that the loop's state is its own (inlined
+/// into the reader's `feed`, more of it was spilled to the stack and reloaded on every line).
+#[inline(never)]
+fn fill(
+    reader: &mut impl ReadLine,
+    chunk: &[u8],
+    start: usize,
+    batch: &mut [[f64; BATCH]],
+    limit: usize,
+) -> (usize, usize) {
+    let mut p = start;
+    let mut n = 0;
+    while n < limit {
+        let Some(end) = reader.line(chunk, p, batch, n) else {
+            break;
+        };
+        p = end;
+        n += 1;
+    }
+    (n, p)
 }
 
 /// A reading of one plain line.
@@ -233,6 +250,50 @@ impl<const DEC: u8> Fields<'_, DEC> {
     }
 }
 
+impl<const DEC: u8> Fields<'_, DEC> {
+    /// A two-column line: both numbers at once when they are short
+    /// ([`two_plain_decimals`]), else one at a time as [`Fields::inner`] and [`Fields::last`]
+    /// read them.
+    #[inline(always)]
+    fn two(
+        &mut self,
+        chunk: &[u8],
+        start: usize,
+        first: &mut [f64; BATCH],
+        second: &mut [f64; BATCH],
+        n: usize,
+    ) -> Option<usize> {
+        let q0 = self.ends.next()?;
+        let q1 = self.ends.next()?;
+        // The line to its newline; the positions come in order, which the one test here tells
+        // the compiler too, so that the indexing below needs no bounds checks of its own.
+        let line = chunk.get(..=q1)?;
+        if start > q0 || q0 >= q1 || line[q0] != self.delimiter || line[q1] != b'\n' {
+            return None;
+        }
+        // The second field ends before a `\r` there may be (the byte before the newline is the
+        // delimiter when the field is empty).
+        let p1 = q0 + 1;
+        let e1 = q1 - usize::from(line[q1 - 1] == b'\r');
+        let (a, b) = match two_plain_decimals::<DEC>(line, (start, q0), (p1, e1)) {
+            Some(v) => v,
+            None => {
+                let whole = |p: usize, end: usize| match plain_decimal::<DEC>(chunk, p)? {
+                    (v, e) if e == end => Some(v),
+                    _ => None,
+                };
+                if q1 - start > MAX_LINE_BYTES {
+                    return None;
+                }
+                (whole(start, q0)?, whole(p1, e1)?)
+            }
+        };
+        first[n] = a;
+        second[n] = b;
+        Some(q1 + 1)
+    }
+}
+
 impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
     #[inline(always)]
     fn line(
@@ -245,11 +306,7 @@ impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
         // Two columns (station and elevation, what most profiles hold) as straight-line code:
         // the compiler does not unroll the loop below, which kept its state on the stack.
         if let [first, second] = batch {
-            let (v, q) = self.inner(chunk, start)?;
-            first[n] = v;
-            let (v, q) = self.last(chunk, q + 1, start)?;
-            second[n] = v;
-            return Some(q + 1);
+            return self.two(chunk, start, first, second, n);
         }
         let (last, columns) = batch.split_last_mut()?;
         let mut p = start;
