@@ -96,8 +96,7 @@ pub(crate) fn plain_decimal<const DEC: u8>(s: &[u8], mut i: usize) -> Option<(f6
 /// - the digits are combined by three multiply-adds of adjacent lanes (pairs, fours, eights,
 ///   each below 2^31), and the two mantissas converted to doubles at once;
 /// - the quotients are [`plain_decimal`]'s, one correctly rounded division of the same exact
-///   operands; the sign is set by an OR of the sign bit into a quotient that is never negative,
-///   the same bits as `copysign`.
+///   magnitudes, the sign carried by the divisor.
 ///
 /// Elsewhere than x86-64, always `None`.
 #[inline(always)]
@@ -139,8 +138,8 @@ fn two_decimals_sse2<const DEC: u8>(
             .map(|w| u64::from_le_bytes(w.try_into().unwrap()) as i64)
     };
     let (w0, w1) = (word(q0)?, word(q1)?);
-    // The top n bytes of each half: the field's.
-    let top = |n: usize| (u64::MAX << (64 - 8 * n)) as i64;
+    // The top n bytes of each half: the field's (n - 1 below 8, said so for the compiler).
+    let top = |n: usize| TOP_BYTES[(n - 1) & 7];
     let field = set_i64_m128i(top(n1), top(n0));
     let t = bitxor_m128i(set_i64_m128i(w1, w0), set_splat_i8_m128i(b'0' as i8));
     let nines = set_splat_i8_m128i(9);
@@ -190,19 +189,39 @@ fn two_decimals_sse2<const DEC: u8>(
         pack_i32_to_i16_m128i(fours, fours),
         set_i16_m128i(1, 10_000, 1, 10_000, 1, 10_000, 1, 10_000),
     );
+    // Divided by the power of ten with the number's sign: IEEE division gives the quotient the
+    // product of the signs and the magnitude of the positive one, so the same bits as `copysign`
+    // on it (-0 is -0.0).
     let mantissas = convert_to_m128d_from_lower2_i32_m128i(eights);
-    let powers = set_m128d(POW10[fraction(m1)], POW10[fraction(m0)]);
-    let signs = set_m128d(
-        SIGN_BITS[usize::from(negative1)],
-        SIGN_BITS[usize::from(negative0)],
-    );
-    let [v0, v1] = bitor_m128d(div_m128d(mantissas, powers), signs).to_array();
+    let divisor = |negative: bool, m: u32| SIGNED_POW10[usize::from(negative)][fraction(m)];
+    let divisors = set_m128d(divisor(negative1, m1), divisor(negative0, m0));
+    let [v0, v1] = div_m128d(mantissas, divisors).to_array();
     Some((v0, v1))
 }
 
-/// The sign bit a plain decimal's quotient takes, `+` or `-`.
+/// The top n bytes of a `u64` set, at n - 1 for n from 1 to 8.
 #[cfg(target_arch = "x86_64")]
-const SIGN_BITS: [f64; 2] = [0.0, -0.0];
+const TOP_BYTES: [i64; 8] = {
+    let mut top = [0; 8];
+    let mut n = 1;
+    while n <= 8 {
+        top[n - 1] = (u64::MAX << (64 - 8 * n)) as i64;
+        n += 1;
+    }
+    top
+};
+
+/// [`POW10`] and its negatives, indexed by a sign (1 for `-`) and a digit count.
+#[cfg(target_arch = "x86_64")]
+const SIGNED_POW10: [[f64; 16]; 2] = {
+    let mut signed = [POW10; 2];
+    let mut k = 0;
+    while k < 16 {
+        signed[1][k] = -POW10[k];
+        k += 1;
+    }
+    signed
+};
 
 /// The sign a plain decimal's value takes, `+` or `-`.
 const SIGNS: [f64; 2] = [1.0, -1.0];

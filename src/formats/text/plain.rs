@@ -119,7 +119,7 @@ impl TextReader {
     }
 
     /// The lines `reader` reads from `start`, in batches; where the first it does not read starts.
-    fn lines(&mut self, chunk: &[u8], start: usize, mut reader: impl ReadLine) -> usize {
+    fn lines(&mut self, chunk: &[u8], start: usize, mut reader: impl ReadLine + Copy) -> usize {
         let mut rows = self.table.columns[0].len();
         let mut p = start;
         loop {
@@ -151,21 +151,25 @@ impl TextReader {
 /// into the reader's `feed`, more of it was spilled to the stack and reloaded on every line).
 #[inline(never)]
 fn fill(
-    reader: &mut impl ReadLine,
+    reader: &mut (impl ReadLine + Copy),
     chunk: &[u8],
     start: usize,
     batch: &mut [[f64; BATCH]],
     limit: usize,
 ) -> (usize, usize) {
+    // A local copy of the reader's state (the delimiter mask), so that it lives in registers
+    // rather than being stored back through `reader` at every field.
+    let mut local = *reader;
     let mut p = start;
     let mut n = 0;
     while n < limit {
-        let Some(end) = reader.line(chunk, p, batch, n) else {
+        let Some(end) = local.line(chunk, p, batch, n) else {
             break;
         };
         p = end;
         n += 1;
     }
+    *reader = local;
     (n, p)
 }
 
@@ -185,6 +189,7 @@ trait ReadLine {
 
 /// Lines read left to right, each field's end found by its number ([`plain_line`]), with the
 /// delimiter byte it holds.
+#[derive(Clone, Copy)]
 struct Scan<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool>(u8);
 
 impl<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool> ReadLine
@@ -207,6 +212,7 @@ impl<const DEC: u8, const WHITESPACE: bool, const RELAXED: bool> ReadLine
 /// `\r`. The same lines as `Scan` strict, read the same way: a number holds no delimiter or
 /// newline ([`Fields::reads`]), so it ends at the next one exactly when the byte after it is that
 /// delimiter (or newline, or a `\r` before it) as `Scan` asks.
+#[derive(Clone, Copy)]
 struct Fields<'a, const DEC: u8> {
     delimiter: u8,
     ends: Structurals<'a>,

@@ -8,6 +8,7 @@
 //! fields.
 
 /// The positions of two bytes in a chunk, in order, from a start.
+#[derive(Clone, Copy)]
 pub(super) struct Structurals<'a> {
     chunk: &'a [u8],
     /// Where the 64 bytes of `mask` start.
