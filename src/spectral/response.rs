@@ -210,13 +210,8 @@ pub(crate) fn interpolate_bins(
     (first, last): (usize, usize),
     n: f64,
 ) -> Option<(f64, usize)> {
-    let bins = freqs;
-    if !(n >= bins[first] && n <= bins[last]) {
-        return None;
-    }
-    let df = bins[1] - bins[0];
-    let j = ((n / df).floor() as usize).clamp(first, last - 1);
-    let (n0, n1, g0, g1) = (bins[j], bins[j + 1], values[j], values[j + 1]);
+    let j = bin_below(freqs, (first, last), n)?;
+    let (n0, n1, g0, g1) = (freqs[j], freqs[j + 1], values[j], values[j + 1]);
     Some((log_log(n, (n0, g0), (n1, g1)), j))
 }
 
@@ -233,7 +228,9 @@ pub(crate) fn bin_below(freqs: &[f64], (first, last): (usize, usize), n: f64) ->
         return None;
     }
     let df = freqs[1] - freqs[0];
-    Some(((n / df).floor() as usize).clamp(first, last - 1))
+    // n / df is at least 0 here, so the truncation of `as` is its floor (without the call to
+    // libm's `floor` that x86-64's baseline, with no rounding instruction, compiles `floor` to).
+    Some(((n / df) as usize).clamp(first, last - 1))
 }
 
 /// [`interpolate_bins`]'s value between bins `j` and `j + 1` of `freqs`, with `ln_n` = ln(n) and
