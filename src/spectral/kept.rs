@@ -145,6 +145,11 @@ thread_local! {
     static WRITTEN: RefCell<Vec<Text>> = const { RefCell::new(Vec::new()) };
 }
 
+/// Whether this thread is inside [`json_text`], where a [`Kept`] value writes its kept text.
+pub(crate) fn writing_text() -> bool {
+    JSON_TEXT.get()
+}
+
 /// `write()` with every [`Kept`] value serialised as its kept JSON text, and the texts it wrote,
 /// in the order written: for a `write` that serialises to serde_json's compact JSON, and
 /// nothing else (to a pretty or any other serializer, the text would be that of another format).
