@@ -260,6 +260,14 @@ fn the_compression_page_states_the_levels_and_sizes_the_code_uses() {
             "`MIN_SPAN_BYTES` = {} KiB",
             ridespec::json_out::MIN_SPAN_BYTES / 1024
         ),
+        format!(
+            "the last `KEPT_BIN_GRIDS` = {} grids",
+            ridespec::spectral::psd::KEPT_BIN_GRIDS
+        ),
+        format!(
+            "`MAX_SEGMENT_SAMPLES` / 2 + 1 = {} bins a grid",
+            spaced(ridespec::spectral::psd::MAX_SEGMENT_SAMPLES / 2 + 1)
+        ),
     ] {
         assert!(
             text.contains(&phrase),

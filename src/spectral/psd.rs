@@ -75,7 +75,7 @@ pub struct RoadPsd {
 
 /// Road PSDs whose bins' JSON text is kept ([`serialize_bins`]): the service's spacings and
 /// segments in use.
-const KEPT_BIN_GRIDS: usize = 4;
+pub const KEPT_BIN_GRIDS: usize = 4;
 
 /// The bins of the last [`KEPT_BIN_GRIDS`] road PSDs written as the service's JSON.
 static KEPT_BINS: Recent<Kept<Vec<f64>>> = Recent::new(KEPT_BIN_GRIDS);

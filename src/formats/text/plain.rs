@@ -21,7 +21,9 @@
 //! turns relaxed for good at the first line that needs it. Strict lines with a byte delimiter
 //! take each field's end from a mask of the delimiters and newlines ([`Fields`],
 //! `structural.rs`) rather than from the end of its number, so that the numbers of a line are
-//! read side by side rather than one after the other. A file whose lines are not plain (say
+//! read side by side rather than one after the other; a two-column line's two numbers, when each
+//! is at most eight bytes after its sign, are read together in one vector
+//! ([`two_plain_decimals`]). A file whose lines are not plain (say
 //! numbers with exponents) would pay a failed attempt on every line: after consecutive misses the
 //! block path waits 1, 3, 7 ... up to 255 lines before it tries again.
 
@@ -254,9 +256,7 @@ impl<const DEC: u8> Fields<'_, DEC> {
             && q - start <= MAX_LINE_BYTES;
         ended.then_some((v, q))
     }
-}
 
-impl<const DEC: u8> Fields<'_, DEC> {
     /// A two-column line: both numbers at once when they are short
     /// ([`two_plain_decimals`]), else one at a time as [`Fields::inner`] and [`Fields::last`]
     /// read them.
