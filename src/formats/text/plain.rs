@@ -241,8 +241,8 @@ impl<const DEC: u8> Fields<'_, DEC> {
     #[inline(always)]
     fn inner(&mut self, chunk: &[u8], p: usize) -> Option<(f64, usize)> {
         let q = self.ends.next()?;
-        let (v, end) = plain_decimal::<DEC>(chunk, p)?;
-        (end == q && chunk[q] == self.delimiter).then_some((v, q))
+        let v = whole::<DEC>(chunk, p, q)?;
+        (chunk[q] == self.delimiter).then_some((v, q))
     }
 
     /// The line's last field at `chunk[p..]` (the line from `start`), which the newline ends,
@@ -250,11 +250,8 @@ impl<const DEC: u8> Fields<'_, DEC> {
     #[inline(always)]
     fn last(&mut self, chunk: &[u8], p: usize, start: usize) -> Option<(f64, usize)> {
         let q = self.ends.next()?;
-        let (v, end) = plain_decimal::<DEC>(chunk, p)?;
-        let ended = chunk[q] == b'\n'
-            && (end == q || (end + 1 == q && chunk[end] == b'\r'))
-            && q - start <= MAX_LINE_BYTES;
-        ended.then_some((v, q))
+        let v = whole::<DEC>(chunk, p, last_end(chunk, p, q))?;
+        (chunk[q] == b'\n' && q - start <= MAX_LINE_BYTES).then_some((v, q))
     }
 
     /// A two-column line: both numbers at once when they are short
@@ -277,22 +274,16 @@ impl<const DEC: u8> Fields<'_, DEC> {
         if start > q0 || q0 >= q1 || line[q0] != self.delimiter || line[q1] != b'\n' {
             return None;
         }
-        // The second field ends before a `\r` there may be (the byte before the newline is the
-        // delimiter when the field is empty).
         let p1 = q0 + 1;
-        let e1 = q1 - usize::from(line[q1 - 1] == b'\r');
+        // From the delimiter, which the test above puts before the newline.
+        let e1 = last_end(line, q0, q1);
         let (a, b) = match two_plain_decimals::<DEC>(line, (start, q0), (p1, e1)) {
             Some(v) => v,
-            None => {
-                let whole = |p: usize, end: usize| match plain_decimal::<DEC>(chunk, p)? {
-                    (v, e) if e == end => Some(v),
-                    _ => None,
-                };
-                if q1 - start > MAX_LINE_BYTES {
-                    return None;
-                }
-                (whole(start, q0)?, whole(p1, e1)?)
-            }
+            None if q1 - start <= MAX_LINE_BYTES => (
+                whole::<DEC>(chunk, start, q0)?,
+                whole::<DEC>(chunk, p1, e1)?,
+            ),
+            None => return None,
         };
         first[n] = a;
         second[n] = b;
@@ -325,6 +316,23 @@ impl<const DEC: u8> ReadLine for Fields<'_, DEC> {
         last[n] = v;
         Some(q + 1)
     }
+}
+
+/// The plain decimal that is exactly `chunk[p..end]`, as [`plain_decimal`] reads it.
+#[inline(always)]
+fn whole<const DEC: u8>(chunk: &[u8], p: usize, end: usize) -> Option<f64> {
+    match plain_decimal::<DEC>(chunk, p)? {
+        (v, e) if e == end => Some(v),
+        _ => None,
+    }
+}
+
+/// Where the last field of a line ends, its newline at `q`: before a `\r` there may be, after `p`
+/// (the field's start, or the delimiter before it, which is never a `\r`). A number holds no
+/// `\r`, so a field that reaches the newline through one is not a number either way.
+#[inline(always)]
+fn last_end(chunk: &[u8], p: usize, q: usize) -> usize {
+    q - usize::from(q > p && chunk[q - 1] == b'\r')
 }
 
 /// The plain line at `chunk[start..]` into row `n` of `batch` (one number a column, exactly
